@@ -1,0 +1,213 @@
+/*
+ * internal.h - private declarations shared by the libjdt sources.
+ *
+ * Data flows one way: arm (eqs 6-11) -> task (path, redundancy resolution)
+ * -> dp (backward recursion) -> policy file -> trace.  Each module has its
+ * own prefix: err_, arm_, path_, task_, dp_, pf_ (policy file), crc32c_.
+ */
+#ifndef JDT_INTERNAL_H
+#define JDT_INTERNAL_H
+
+#include "jdt.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* ---- errors (status.c) ---- */
+int err_set(jdt_error *err, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* ---- arm model (arm.c) ---- */
+
+/* Constants of the closed form, see README "Dynamics":
+ *   D11 = d1 + 2A c2 + 2B c23 + 2C c3     D22 = d2 + 2C c3
+ *   D12 = d2 +  A c2 +  B c23 + 2C c3     D23 = d3 +  C c3
+ *   D13 = d3 +  B c23 +  C c3             D33 = d3                        */
+typedef struct arm_coef {
+    double l[3];
+    double d1, d2, d3; /* Dhat11, Dhat22, Dhat33 */
+    double A, B, C;    /* l1 l2 (m2/2 + m3), m3 l1 l3 / 2, m3 l2 l3 / 2 */
+} arm_coef;
+
+void arm_coef_init(arm_coef *c, const jdt_robot *r);
+
+/* D (symmetric, 6 entries) from q2, q3. */
+typedef struct arm_inertia {
+    double D11, D12, D13, D22, D23, D33;
+} arm_inertia;
+
+static inline arm_inertia arm_inertia_eval(const arm_coef *k, double c2,
+                                           double c3, double c23)
+{
+    arm_inertia D;
+    const double Bc23 = k->B * c23, Cc3 = k->C * c3, Ac2 = k->A * c2;
+    D.D33 = k->d3;
+    D.D23 = k->d3 + Cc3;
+    D.D13 = D.D23 + Bc23;
+    D.D22 = k->d2 + 2.0 * Cc3;
+    D.D12 = D.D22 + Ac2 + Bc23;
+    D.D11 = k->d1 + 2.0 * (Ac2 + Bc23 + Cc3);
+    return D;
+}
+
+/* Coriolis and centrifugal vector h(q, qd):
+ *   h1 = -A s2 w2 (2 w1 + w2) - B s23 (w2 + w3)(2 w1 + w2 + w3)
+ *        - C s3 w3 (2 w1 + 2 w2 + w3)
+ *   h2 = (A s2 + B s23) w1^2 - C s3 w3 (2 w1 + 2 w2 + w3)
+ *   h3 = B s23 w1^2 + C s3 (w1 + w2)^2                                    */
+static inline void arm_bias_eval(const arm_coef *k, double s2, double s3,
+                                 double s23, double w1, double w2, double w3,
+                                 double h[3])
+{
+    const double As2 = k->A * s2, Bs23 = k->B * s23, Cs3 = k->C * s3;
+    const double w12 = w1 + w2;
+    const double c3term = Cs3 * w3 * (2.0 * w12 + w3);
+    h[0] = -As2 * w2 * (w1 + w12) - Bs23 * (w2 + w3) * (w1 + w12 + w3) - c3term;
+    h[1] = (As2 + Bs23) * w1 * w1 - c3term;
+    h[2] = Bs23 * w1 * w1 + Cs3 * w12 * w12;
+}
+
+static inline void arm_mul(const arm_inertia *D, const double x[3],
+                           double y[3])
+{
+    y[0] = D->D11 * x[0] + D->D12 * x[1] + D->D13 * x[2];
+    y[1] = D->D12 * x[0] + D->D22 * x[1] + D->D23 * x[2];
+    y[2] = D->D13 * x[0] + D->D23 * x[1] + D->D33 * x[2];
+}
+
+/* ---- path (path.c) ---- */
+int path_validate(const jdt_path *p, jdt_error *err);
+/* s, ds/dt, d2s/dt2 of the time profile at t (clamped to [0, T]). */
+void path_profile(const jdt_path *p, double t, double s[3]);
+void path_point(const jdt_path *p, double t, double x[2], double xd[2],
+                double xdd[2]);
+
+/* ---- task (task.c) ---- */
+
+/* Everything at (t_k, theta3_i) that is shared by all dtheta3 nodes. */
+typedef struct task_row {
+    int ik;            /* the IK has a solution */
+    int feasible;      /* ik, |sin psi| >= sing_min and |a1| >= a1_min */
+    double theta[3];
+    double sin_psi;
+    double a1;         /* tau3 = a0 + a1 * alpha */
+    double xd[2], xdd[2];
+    double Jinv[4];    /* inverse of the dependent 2x2 Jacobian, row-major */
+    double f[2];       /* ddtheta_{1,2} = g + f alpha; dtheta_{1,2} = v0 + f w3 */
+    double v0[2];
+    double s2, s3, s23, c2, c3, c23;
+    double phi[3];     /* absolute link angles */
+    arm_inertia D;
+    double tau1[3];    /* d tau / d alpha */
+    double taud1[3];   /* d tau_d / d alpha */
+} task_row;
+
+typedef struct task_ctx {
+    arm_coef arm;
+    jdt_path path;
+    int elbow;
+    double sing_min, a1_min;
+} task_ctx;
+
+void task_ctx_init(task_ctx *c, const jdt_problem *p);
+/* Fill the row at (t, theta3). Returns 1 if feasible. */
+int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r);
+
+/* The dtheta3-dependent part: dtheta, ddtheta0 and the affine torques. */
+typedef struct task_state {
+    double dtheta[3];
+    double ddtheta0[3]; /* ddtheta0[2] = 0 */
+    double tau0[3];
+    double taud0[3];
+    double a0;
+} task_state;
+
+void task_state_eval(const task_ctx *c, const task_row *r, double w3,
+                     task_state *s);
+
+/* ---- problem (problem.c) ---- */
+double problem_terminal_tol(const jdt_problem *p);
+
+/* ---- crc32c (crc32c.c) ---- */
+uint32_t crc32c(uint32_t crc, const void *buf, size_t len);
+
+/* ---- policy file (policy.c) ---- */
+typedef struct pf_writer pf_writer;
+int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
+              jdt_error *err);
+/* Pointer to stage k's slab, valid until the next pf_ call. */
+int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc);
+int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err);
+int pf_commit(pf_writer *w, const double *cost0, double cost_start,
+              jdt_error *err);
+void pf_abort(pf_writer *w);
+
+/* Private view of an open policy used by trace.c. */
+struct jdt_policy {
+    jdt_problem problem;
+    void *map;
+    size_t map_len;
+    const int16_t *controls;
+    const double *cost0;
+    const uint32_t *slab_crc;
+    size_t slab_elems; /* nodes per stage */
+    double cost_start; /* DP cost-to-go at the problem's start */
+    uint32_t crc_table_crc, cost0_crc;
+};
+
+/* ---- lookup helpers shared by dp.c and trace.c ---- */
+
+/* Grid step of an axis. */
+static inline double axis_step(const jdt_axis *a)
+{
+    return (a->max - a->min) / (double)(a->n - 1);
+}
+
+/* Nearest node index of x in [min, max] (caller guarantees the range). */
+static inline int32_t axis_nearest(const jdt_axis *a, double h, double x)
+{
+    int32_t i = (int32_t)floor((x - a->min) / h + 0.5);
+    if (i > a->n - 1)
+        i = a->n - 1;
+    if (i < 0)
+        i = 0;
+    return i;
+}
+
+/* Bracketing cell of x: i0 in [0, n-2] and fraction in [0, 1]. */
+static inline int32_t axis_cell(const jdt_axis *a, double h, double x,
+                                double *frac)
+{
+    double u = (x - a->min) / h;
+    int32_t i = (int32_t)floor(u);
+    if (i > a->n - 2)
+        i = a->n - 2;
+    if (i < 0)
+        i = 0;
+    *frac = u - (double)i;
+    if (*frac < 0.0)
+        *frac = 0.0;
+    if (*frac > 1.0)
+        *frac = 1.0;
+    return i;
+}
+
+/* The integrator shared by solver and trace: constant alpha over dt. */
+static inline void step_state(double th, double w, double alpha, double dt,
+                              double *th_next, double *w_next)
+{
+    *th_next = th + w * dt + 0.5 * alpha * dt * dt;
+    *w_next = w + alpha * dt;
+}
+
+/* Cost table lookup (row-major [n_theta][n_w]) with the inf rule: a corner
+ * with zero weight is ignored, any other infinite corner gives +inf. */
+double lookup_cost(const double *V, const jdt_axis *ath, double hth,
+                   const jdt_axis *aw, double hw, int interp, double th,
+                   double w);
+
+#endif

@@ -1,0 +1,651 @@
+/*
+ * policy.c - the policy file: writing (crash-safe) and opening (validated).
+ *
+ * Layout (all integers and doubles in the writer's byte order, which the
+ * endianness probe records; see README "Policy file format"):
+ *
+ *   [0, 4096)            header, CRC-32C of bytes [0, 4092) at 4092
+ *   [4096, +S*N*2)       payload: int16 control index, [stage][theta3][dtheta3]
+ *   [align 4096, +S*8)   stage-0 cost-to-go, double [theta3][dtheta3]
+ *   [then, +N*4)         CRC-32C of each stage slab
+ *   S = n_theta3 * n_dtheta3 nodes, N = stages.
+ *
+ * Invariants: a file at the target path is always complete.  The writer
+ * fills a temporary file in the same directory whose header says 0
+ * completed stages, reserves its full size first, and only after the last
+ * slab, the cost table and the CRC table are written does it write the
+ * final header, fsync, rename over the target and fsync the directory.
+ */
+#define _POSIX_C_SOURCE 200809L
+#define _FILE_OFFSET_BITS 64
+#include "internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define PF_MAGIC "\x89JDT\r\n\x1a\n"
+#define PF_MAJOR 1
+#define PF_MINOR 0
+#define PF_PROBE 0x01020304u
+#define PF_HEADER 4096u
+#define PF_CRC_AT (PF_HEADER - 4u)
+
+typedef struct pf_layout {
+    uint64_t nodes, slab_bytes, payload_off, payload_bytes, cost0_off,
+        crc_off, file_size;
+} pf_layout;
+
+static uint64_t align_up(uint64_t x, uint64_t a) { return (x + a - 1) / a * a; }
+
+static void layout_of(const jdt_grid *g, pf_layout *L)
+{
+    L->nodes = (uint64_t)g->theta3.n * (uint64_t)g->dtheta3.n;
+    L->slab_bytes = L->nodes * 2u;
+    L->payload_off = PF_HEADER;
+    L->payload_bytes = L->slab_bytes * (uint64_t)g->stages;
+    L->cost0_off = align_up(L->payload_off + L->payload_bytes, 4096);
+    L->crc_off = L->cost0_off + L->nodes * 8u;
+    L->file_size = L->crc_off + 4u * (uint64_t)g->stages;
+}
+
+/* ---- header (de)serialisation at fixed offsets ---- */
+
+typedef struct hdr_buf {
+    unsigned char b[PF_HEADER];
+    size_t at;
+} hdr_buf;
+
+static void put(hdr_buf *h, const void *v, size_t n)
+{
+    memcpy(h->b + h->at, v, n);
+    h->at += n;
+}
+static void put_u16(hdr_buf *h, uint16_t v) { put(h, &v, 2); }
+static void put_u32(hdr_buf *h, uint32_t v) { put(h, &v, 4); }
+static void put_i32(hdr_buf *h, int32_t v) { put(h, &v, 4); }
+static void put_u64(hdr_buf *h, uint64_t v) { put(h, &v, 8); }
+static void put_f64(hdr_buf *h, double v) { put(h, &v, 8); }
+
+static void get(hdr_buf *h, void *v, size_t n)
+{
+    memcpy(v, h->b + h->at, n);
+    h->at += n;
+}
+static uint16_t get_u16(hdr_buf *h) { uint16_t v; get(h, &v, 2); return v; }
+static uint32_t get_u32(hdr_buf *h) { uint32_t v; get(h, &v, 4); return v; }
+static int32_t get_i32(hdr_buf *h) { int32_t v; get(h, &v, 4); return v; }
+static uint64_t get_u64(hdr_buf *h) { uint64_t v; get(h, &v, 8); return v; }
+static double get_f64(hdr_buf *h) { double v; get(h, &v, 8); return v; }
+
+typedef struct pf_meta {
+    jdt_problem p;
+    int32_t completed;
+    pf_layout L;
+    double cost_start;
+    uint32_t crc_table_crc, cost0_crc;
+} pf_meta;
+
+static void put_axis(hdr_buf *h, const jdt_axis *a)
+{
+    put_f64(h, a->min);
+    put_f64(h, a->max);
+}
+
+static void header_encode(const pf_meta *m, hdr_buf *h)
+{
+    const jdt_problem *p = &m->p;
+    int i;
+    memset(h, 0, sizeof *h);
+    put(h, PF_MAGIC, 8);
+    put_u16(h, PF_MAJOR);
+    put_u16(h, PF_MINOR);
+    put_u32(h, PF_PROBE);
+    put_u16(h, 2);  /* control element size */
+    put_u16(h, 8);  /* cost element size */
+    put_u32(h, PF_HEADER);
+    put_i32(h, p->grid.theta3.n);
+    put_i32(h, p->grid.dtheta3.n);
+    put_i32(h, p->grid.tau3.n);
+    put_i32(h, p->grid.stages);
+    put_axis(h, &p->grid.theta3);
+    put_axis(h, &p->grid.dtheta3);
+    put_axis(h, &p->grid.tau3);
+    for (i = 0; i < 3; i++)
+        put_f64(h, p->robot.length[i]);
+    for (i = 0; i < 3; i++)
+        put_f64(h, p->robot.mass[i]);
+    put_f64(h, p->path.start[0]);
+    put_f64(h, p->path.start[1]);
+    put_f64(h, p->path.end[0]);
+    put_f64(h, p->path.end[1]);
+    put_f64(h, p->path.duration);
+    put_i32(h, p->path.profile);
+    put_i32(h, p->criterion);
+    put_i32(h, p->interp);
+    put_i32(h, p->elbow);
+    put_f64(h, p->start_theta3);
+    put_f64(h, p->start_dtheta3);
+    put_f64(h, p->sing_min);
+    put_f64(h, p->a1_min);
+    put_f64(h, p->terminal_tol);
+    put_i32(h, m->completed);
+    put_u32(h, 0); /* flags */
+    put_u64(h, m->L.payload_off);
+    put_u64(h, m->L.payload_bytes);
+    put_u64(h, m->L.cost0_off);
+    put_u64(h, m->L.crc_off);
+    put_u64(h, m->L.file_size);
+    put_f64(h, m->cost_start);
+    put_u32(h, m->crc_table_crc);
+    put_u32(h, m->cost0_crc);
+    h->at = PF_CRC_AT;
+    put_u32(h, crc32c(0, h->b, PF_CRC_AT));
+}
+
+static void get_axis(hdr_buf *h, jdt_axis *a)
+{
+    a->min = get_f64(h);
+    a->max = get_f64(h);
+}
+
+/* Decode and validate; every failed check has its own status. */
+static int header_decode(hdr_buf *h, uint64_t file_len, pf_meta *m,
+                         jdt_error *err)
+{
+    jdt_problem *p = &m->p;
+    uint16_t major, esz, csz;
+    uint32_t probe, hsize, crc;
+    uint64_t payload_off, payload_bytes, cost0_off, crc_off, file_size;
+    int i, rc;
+    jdt_error e;
+
+    memset(m, 0, sizeof *m);
+    if (file_len < PF_HEADER || memcmp(h->b, PF_MAGIC, 8) != 0)
+        return err_set(err, JDT_E_NOT_POLICY,
+                       "not a libjdt policy file (%s)",
+                       file_len < PF_HEADER ? "shorter than a header"
+                                            : "bad magic");
+    h->at = 8;
+    major = get_u16(h);
+    (void)get_u16(h);
+    probe = get_u32(h);
+    if (probe != PF_PROBE)
+        return err_set(err, JDT_E_ENDIAN,
+                       "endianness probe = 0x%08lx, expected 0x%08lx: the file "
+                       "was written on a machine of the other byte order",
+                       (unsigned long)probe, (unsigned long)PF_PROBE);
+    if (major != PF_MAJOR)
+        return err_set(err, JDT_E_VERSION,
+                       "format major version = %u; this library reads %u",
+                       (unsigned)major, (unsigned)PF_MAJOR);
+    memcpy(&crc, h->b + PF_CRC_AT, 4);
+    if (crc != crc32c(0, h->b, PF_CRC_AT))
+        return err_set(err, JDT_E_HEADER_CRC,
+                       "header checksum = 0x%08lx, computed 0x%08lx",
+                       (unsigned long)crc,
+                       (unsigned long)crc32c(0, h->b, PF_CRC_AT));
+    esz = get_u16(h);
+    csz = get_u16(h);
+    hsize = get_u32(h);
+    if (esz != 2 || csz != 8 || hsize != PF_HEADER)
+        return err_set(err, JDT_E_HEADER_FIELD,
+                       "element sizes = (%u, %u), header size = %lu: expected "
+                       "(2, 8) and %u",
+                       (unsigned)esz, (unsigned)csz, (unsigned long)hsize,
+                       PF_HEADER);
+    p->grid.theta3.n = get_i32(h);
+    p->grid.dtheta3.n = get_i32(h);
+    p->grid.tau3.n = get_i32(h);
+    p->grid.stages = get_i32(h);
+    get_axis(h, &p->grid.theta3);
+    get_axis(h, &p->grid.dtheta3);
+    get_axis(h, &p->grid.tau3);
+    for (i = 0; i < 3; i++)
+        p->robot.length[i] = get_f64(h);
+    for (i = 0; i < 3; i++)
+        p->robot.mass[i] = get_f64(h);
+    p->path.start[0] = get_f64(h);
+    p->path.start[1] = get_f64(h);
+    p->path.end[0] = get_f64(h);
+    p->path.end[1] = get_f64(h);
+    p->path.duration = get_f64(h);
+    p->path.profile = get_i32(h);
+    p->criterion = get_i32(h);
+    p->interp = get_i32(h);
+    p->elbow = get_i32(h);
+    p->start_theta3 = get_f64(h);
+    p->start_dtheta3 = get_f64(h);
+    p->sing_min = get_f64(h);
+    p->a1_min = get_f64(h);
+    p->terminal_tol = get_f64(h);
+    m->completed = get_i32(h);
+    (void)get_u32(h);
+    payload_off = get_u64(h);
+    payload_bytes = get_u64(h);
+    cost0_off = get_u64(h);
+    crc_off = get_u64(h);
+    file_size = get_u64(h);
+    m->cost_start = get_f64(h);
+    m->crc_table_crc = get_u32(h);
+    m->cost0_crc = get_u32(h);
+
+    if ((rc = jdt_problem_validate(p, &e)))
+        return err_set(err, JDT_E_HEADER_FIELD, "header field: %s",
+                       e.message);
+    layout_of(&p->grid, &m->L);
+    if (payload_off != m->L.payload_off ||
+        payload_bytes != m->L.payload_bytes || cost0_off != m->L.cost0_off ||
+        crc_off != m->L.crc_off || file_size != m->L.file_size)
+        return err_set(err, JDT_E_HEADER_FIELD,
+                       "section offsets disagree with the dimensions %ld x %ld "
+                       "x %ld stages",
+                       (long)p->grid.theta3.n, (long)p->grid.dtheta3.n,
+                       (long)p->grid.stages);
+    if (file_len != file_size)
+        return err_set(err, JDT_E_FILE_SIZE,
+                       "file is %llu bytes; its header says %llu",
+                       (unsigned long long)file_len,
+                       (unsigned long long)file_size);
+    if (m->completed != p->grid.stages)
+        return err_set(err, JDT_E_INCOMPLETE,
+                       "%ld of %ld stages completed", (long)m->completed,
+                       (long)p->grid.stages);
+    return JDT_OK;
+}
+
+/* ---- writer ---- */
+
+struct pf_writer {
+    int fd;
+    char *path, *tmp, *dir;
+    pf_meta m;
+    uint32_t *crc;
+    void *win;
+    size_t win_len;
+    size_t win_skip;
+    long page;
+};
+
+static int io_err(jdt_error *err, int code, const char *what, const char *path,
+                  int e)
+{
+    return err_set(err, code, "%s \"%s\": %s", what, path, strerror(e));
+}
+
+static int write_all(int fd, const void *buf, size_t n, uint64_t off,
+                     const char *path, jdt_error *err)
+{
+    const unsigned char *p = (const unsigned char *)buf;
+    while (n) {
+        ssize_t k = pwrite(fd, p, n > (1u << 30) ? (1u << 30) : n, (off_t)off);
+        if (k < 0) {
+            if (errno == EINTR)
+                continue;
+            return io_err(err, errno == ENOSPC ? JDT_E_NOSPACE : JDT_E_IO,
+                          "cannot write", path, errno);
+        }
+        p += k;
+        n -= (size_t)k;
+        off += (uint64_t)k;
+    }
+    return JDT_OK;
+}
+
+int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
+              jdt_error *err)
+{
+    pf_writer *w;
+    const char *slash, *base;
+    size_t n = strlen(path);
+    hdr_buf h;
+    int rc;
+
+    *out = NULL;
+    if (n == 0)
+        return err_set(err, JDT_E_CREATE, "output path is empty");
+    w = calloc(1, sizeof *w);
+    if (!w)
+        return err_set(err, JDT_E_NOMEM, "out of memory");
+    w->fd = -1;
+    w->page = sysconf(_SC_PAGESIZE);
+    if (w->page <= 0)
+        w->page = 4096;
+    w->path = malloc(n + 1);
+    w->tmp = malloc(n + 32);
+    w->dir = malloc(n + 2);
+    w->crc = calloc((size_t)p->grid.stages, sizeof *w->crc);
+    if (!w->path || !w->tmp || !w->dir || !w->crc) {
+        pf_abort(w);
+        return err_set(err, JDT_E_NOMEM, "out of memory");
+    }
+    memcpy(w->path, path, n + 1);
+    slash = strrchr(path, '/');
+    base = slash ? slash + 1 : path;
+    if (*base == '\0') {
+        pf_abort(w);
+        return err_set(err, JDT_E_CREATE,
+                       "output path \"%s\" names a directory", path);
+    }
+    if (slash) {
+        size_t dl = (size_t)(slash - path);
+        if (dl == 0)
+            dl = 1;
+        memcpy(w->dir, path, dl);
+        w->dir[dl] = '\0';
+    } else {
+        strcpy(w->dir, ".");
+    }
+    snprintf(w->tmp, n + 32, "%.*s.%s.tmp.XXXXXX", (int)(base - path), path,
+             base);
+    w->fd = mkstemp(w->tmp);
+    if (w->fd < 0) {
+        rc = io_err(err, JDT_E_CREATE, "cannot create a file beside", path,
+                    errno);
+        w->tmp[0] = '\0';
+        pf_abort(w);
+        return rc;
+    }
+    (void)fchmod(w->fd, 0644);
+    w->m.p = *p;
+    layout_of(&p->grid, &w->m.L);
+    w->m.completed = 0;
+    w->m.cost_start = NAN;
+    /* reserve the whole file now: a full disk fails here, not at the end */
+    rc = posix_fallocate(w->fd, 0, (off_t)w->m.L.file_size);
+    if (rc == EINVAL || rc == EOPNOTSUPP) {
+        rc = ftruncate(w->fd, (off_t)w->m.L.file_size) ? errno : 0;
+    }
+    if (rc) {
+        rc = err_set(err, rc == ENOSPC || rc == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
+                     "cannot reserve %llu bytes for \"%s\": %s",
+                     (unsigned long long)w->m.L.file_size, path, strerror(rc));
+        pf_abort(w);
+        return rc;
+    }
+    header_encode(&w->m, &h);
+    if ((rc = write_all(w->fd, h.b, PF_HEADER, 0, w->tmp, err))) {
+        pf_abort(w);
+        return rc;
+    }
+    *out = w;
+    return JDT_OK;
+}
+
+int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
+{
+    const uint64_t off = w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
+    const uint64_t start = off / (uint64_t)w->page * (uint64_t)w->page;
+    w->win_skip = (size_t)(off - start);
+    w->win_len = w->win_skip + (size_t)w->m.L.slab_bytes;
+    w->win = mmap(NULL, w->win_len, PROT_READ | PROT_WRITE, MAP_SHARED, w->fd,
+                  (off_t)start);
+    if (w->win == MAP_FAILED) {
+        w->win = NULL;
+        *rc = io_err(err, JDT_E_IO, "cannot map a stage of", w->tmp, errno);
+        return NULL;
+    }
+    *rc = 0;
+    return (int16_t *)(void *)((unsigned char *)w->win + w->win_skip);
+}
+
+int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err)
+{
+    int rc = 0;
+    w->crc[k] = crc32c(0, (unsigned char *)w->win + w->win_skip,
+                       (size_t)w->m.L.slab_bytes);
+    if (msync(w->win, w->win_len, MS_ASYNC))
+        rc = io_err(err, JDT_E_IO, "cannot write back a stage of", w->tmp,
+                    errno);
+    munmap(w->win, w->win_len);
+    w->win = NULL;
+    w->m.completed++;
+    return rc;
+}
+
+static int sync_dir(const char *dir, jdt_error *err)
+{
+    int fd = open(dir, O_RDONLY);
+    if (fd < 0)
+        return io_err(err, JDT_E_IO, "cannot open directory", dir, errno);
+    if (fsync(fd) && errno != EINVAL) {
+        int e = errno;
+        close(fd);
+        return io_err(err, JDT_E_IO, "cannot sync directory", dir, e);
+    }
+    close(fd);
+    return JDT_OK;
+}
+
+int pf_commit(pf_writer *w, const double *cost0, double cost_start,
+              jdt_error *err)
+{
+    const size_t stages = (size_t)w->m.p.grid.stages;
+    const size_t cbytes = (size_t)w->m.L.nodes * 8u;
+    hdr_buf h;
+    int rc;
+    w->m.cost_start = cost_start;
+    w->m.cost0_crc = crc32c(0, cost0, cbytes);
+    w->m.crc_table_crc = crc32c(0, w->crc, stages * 4u);
+    if ((rc = write_all(w->fd, cost0, cbytes, w->m.L.cost0_off, w->tmp, err)) ||
+        (rc = write_all(w->fd, w->crc, stages * 4u, w->m.L.crc_off, w->tmp,
+                        err)))
+        goto fail;
+    if (fsync(w->fd)) {
+        rc = io_err(err, JDT_E_IO, "cannot sync", w->tmp, errno);
+        goto fail;
+    }
+    header_encode(&w->m, &h);
+    if ((rc = write_all(w->fd, h.b, PF_HEADER, 0, w->tmp, err)))
+        goto fail;
+    if (fsync(w->fd)) {
+        rc = io_err(err, JDT_E_IO, "cannot sync", w->tmp, errno);
+        goto fail;
+    }
+    if (close(w->fd)) {
+        w->fd = -1;
+        rc = io_err(err, JDT_E_IO, "cannot close", w->tmp, errno);
+        goto fail;
+    }
+    w->fd = -1;
+    if (rename(w->tmp, w->path)) {
+        rc = io_err(err, JDT_E_CREATE, "cannot rename the finished file to",
+                    w->path, errno);
+        goto fail;
+    }
+    w->tmp[0] = '\0';
+    rc = sync_dir(w->dir, err);
+    pf_abort(w);
+    return rc;
+fail:
+    pf_abort(w);
+    return rc;
+}
+
+void pf_abort(pf_writer *w)
+{
+    if (!w)
+        return;
+    if (w->win)
+        munmap(w->win, w->win_len);
+    if (w->fd >= 0)
+        close(w->fd);
+    if (w->tmp && w->tmp[0])
+        unlink(w->tmp);
+    free(w->path);
+    free(w->tmp);
+    free(w->dir);
+    free(w->crc);
+    free(w);
+}
+
+/* ---- reader ---- */
+
+int jdt_policy_open(const char *path, jdt_policy **out, jdt_error *err)
+{
+    jdt_policy *pol;
+    struct stat st;
+    hdr_buf h;
+    pf_meta m;
+    ssize_t got;
+    int fd, rc;
+    void *map;
+
+    if (!out)
+        return err_set(err, JDT_E_NULL, "out is NULL");
+    *out = NULL;
+    if (!path)
+        return err_set(err, JDT_E_NULL, "path is NULL");
+    fd = open(path, O_RDONLY);
+    if (fd < 0)
+        return io_err(err, JDT_E_OPEN, "cannot open policy file", path, errno);
+    if (fstat(fd, &st)) {
+        rc = io_err(err, JDT_E_IO, "cannot stat", path, errno);
+        close(fd);
+        return rc;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        return err_set(err, JDT_E_OPEN, "\"%s\" is not a regular file", path);
+    }
+    memset(&h, 0, sizeof h);
+    got = st.st_size >= (off_t)PF_HEADER ? pread(fd, h.b, PF_HEADER, 0) : 0;
+    if (got < 0) {
+        rc = io_err(err, JDT_E_IO, "cannot read", path, errno);
+        close(fd);
+        return rc;
+    }
+    if ((rc = header_decode(&h, got == (ssize_t)PF_HEADER ? (uint64_t)st.st_size
+                                                          : 0,
+                            &m, err))) {
+        close(fd);
+        if (err) {
+            char msg[sizeof err->message];
+            memcpy(msg, err->message, sizeof msg);
+            snprintf(err->message, sizeof err->message, "%.100s: %.200s", path,
+                     msg);
+        }
+        return rc;
+    }
+    if (m.L.file_size > (uint64_t)SIZE_MAX) {
+        close(fd);
+        return err_set(err, JDT_E_FILE_SIZE,
+                       "%s: %llu bytes do not fit this address space", path,
+                       (unsigned long long)m.L.file_size);
+    }
+    map = mmap(NULL, (size_t)m.L.file_size, PROT_READ, MAP_SHARED, fd, 0);
+    rc = errno;
+    close(fd);
+    if (map == MAP_FAILED)
+        return io_err(err, JDT_E_IO, "cannot map policy file", path, rc);
+    pol = calloc(1, sizeof *pol);
+    if (!pol) {
+        munmap(map, (size_t)m.L.file_size);
+        return err_set(err, JDT_E_NOMEM, "out of memory");
+    }
+    pol->problem = m.p;
+    pol->map = map;
+    pol->map_len = (size_t)m.L.file_size;
+    pol->controls =
+        (const int16_t *)(const void *)((unsigned char *)map + m.L.payload_off);
+    pol->cost0 =
+        (const double *)(const void *)((unsigned char *)map + m.L.cost0_off);
+    pol->slab_crc =
+        (const uint32_t *)(const void *)((unsigned char *)map + m.L.crc_off);
+    pol->slab_elems = (size_t)m.L.nodes;
+    pol->cost_start = m.cost_start;
+    pol->crc_table_crc = m.crc_table_crc;
+    pol->cost0_crc = m.cost0_crc;
+    *out = pol;
+    return JDT_OK;
+}
+
+void jdt_policy_close(jdt_policy *pol)
+{
+    if (!pol)
+        return;
+    munmap(pol->map, pol->map_len);
+    free(pol);
+}
+
+int jdt_policy_verify(const jdt_policy *pol, jdt_error *err)
+{
+    int32_t k;
+    size_t stages;
+    if (!pol)
+        return err_set(err, JDT_E_NULL, "policy is NULL");
+    stages = (size_t)pol->problem.grid.stages;
+    if (crc32c(0, pol->slab_crc, stages * 4u) != pol->crc_table_crc)
+        return err_set(err, JDT_E_SLAB_CRC, "the stage checksum table is "
+                                            "corrupt");
+    if (crc32c(0, pol->cost0, pol->slab_elems * 8u) != pol->cost0_crc)
+        return err_set(err, JDT_E_SLAB_CRC,
+                       "the stage-0 cost-to-go table fails its checksum");
+    for (k = 0; k < pol->problem.grid.stages; k++) {
+        const uint32_t c =
+            crc32c(0, pol->controls + (size_t)k * pol->slab_elems,
+                   pol->slab_elems * 2u);
+        if (c != pol->slab_crc[k])
+            return err_set(err, JDT_E_SLAB_CRC,
+                           "stage %ld: checksum 0x%08lx, stored 0x%08lx",
+                           (long)k, (unsigned long)c,
+                           (unsigned long)pol->slab_crc[k]);
+    }
+    return JDT_OK;
+}
+
+int jdt_policy_problem(const jdt_policy *pol, jdt_problem *out, jdt_error *err)
+{
+    if (!pol || !out)
+        return err_set(err, JDT_E_NULL, "%s is NULL", pol ? "out" : "policy");
+    *out = pol->problem;
+    return JDT_OK;
+}
+
+int jdt_policy_controls(const jdt_policy *pol, const int16_t **data,
+                        int32_t dims[3], jdt_error *err)
+{
+    if (!pol || !data || !dims)
+        return err_set(err, JDT_E_NULL, "%s is NULL",
+                       !pol ? "policy" : !data ? "data" : "dims");
+    *data = pol->controls;
+    dims[0] = pol->problem.grid.stages;
+    dims[1] = pol->problem.grid.theta3.n;
+    dims[2] = pol->problem.grid.dtheta3.n;
+    return JDT_OK;
+}
+
+size_t jdt_policy_stages(const jdt_policy *pol)
+{
+    return pol ? (size_t)pol->problem.grid.stages : 0;
+}
+
+int jdt_policy_cost0(const jdt_policy *pol, double theta3, double dtheta3,
+                     double *cost, jdt_error *err)
+{
+    const jdt_grid *g;
+    if (!pol || !cost)
+        return err_set(err, JDT_E_NULL, "%s is NULL", pol ? "cost" : "policy");
+    g = &pol->problem.grid;
+    if (!isfinite(theta3) || !isfinite(dtheta3))
+        return err_set(err, JDT_E_ARGUMENT,
+                       "(theta3, dtheta3) = (%.17g, %.17g): must be finite",
+                       theta3, dtheta3);
+    if (theta3 < g->theta3.min || theta3 > g->theta3.max ||
+        dtheta3 < g->dtheta3.min || dtheta3 > g->dtheta3.max)
+        return err_set(err, JDT_E_START_OUTSIDE,
+                       "(theta3, dtheta3) = (%.17g, %.17g) lies outside the "
+                       "grid [%.17g, %.17g] x [%.17g, %.17g]",
+                       theta3, dtheta3, g->theta3.min, g->theta3.max,
+                       g->dtheta3.min, g->dtheta3.max);
+    *cost = lookup_cost(pol->cost0, &g->theta3, axis_step(&g->theta3),
+                        &g->dtheta3, axis_step(&g->dtheta3),
+                        pol->problem.interp, theta3, dtheta3);
+    return JDT_OK;
+}

@@ -1,0 +1,251 @@
+/*
+ * task.c - redundancy resolution with theta3 as the free joint.
+ *
+ * At (t, theta3) the tip must be at x(t): links 2 and 3 with theta3 fixed
+ * form one virtual link rho e^{i beta} = l2 + l3 e^{i theta3}, so
+ * (theta1, theta2) follow from two-link IK with lengths (l1, rho); the
+ * virtual elbow psi = theta2 + beta keeps the sign `elbow`.  The dependent
+ * Jacobian Jt = [J1 J2] has det = l1 rho sin(psi).
+ *
+ *   dtheta_{1,2}  = Jt^-1 (xd - J3 w3)              = v0 + f w3
+ *   ddtheta_{1,2} = Jt^-1 (xdd - Jdot qd - J3 alpha) = g  + f alpha
+ *
+ * with f = -Jt^-1 J3.  Everything that does not depend on w3 lives in a
+ * task_row, shared by all dtheta3 nodes of a stage.
+ */
+#include "internal.h"
+
+void task_ctx_init(task_ctx *c, const jdt_problem *p)
+{
+    arm_coef_init(&c->arm, &p->robot);
+    c->path = p->path;
+    c->elbow = p->elbow;
+    c->sing_min = p->sing_min;
+    c->a1_min = p->a1_min;
+}
+
+static double wrap_pi(double a)
+{
+    /* to (-pi, pi] */
+    const double two_pi = 6.283185307179586476925;
+    if (a > 3.14159265358979323846 || a <= -3.14159265358979323846)
+        a -= two_pi * ceil((a - 3.14159265358979323846) / two_pi);
+    return a;
+}
+
+/* Two-link IK of the virtual arm. Returns 1 if a solution exists. */
+static int ik_virtual(const double l[3], const double tip[2], double theta3,
+                      int elbow, double q[3], double *sin_psi)
+{
+    const double wx = l[1] + l[2] * cos(theta3), wy = l[2] * sin(theta3);
+    const double rho2 = wx * wx + wy * wy, rho = sqrt(rho2);
+    const double r2 = tip[0] * tip[0] + tip[1] * tip[1];
+    double cpsi, spsi, psi, beta;
+    if (!(rho > 0.0))
+        return 0;
+    cpsi = (r2 - l[0] * l[0] - rho2) / (2.0 * l[0] * rho);
+    if (!(cpsi >= -1.0 && cpsi <= 1.0))
+        return 0;
+    spsi = (double)elbow * sqrt(1.0 - cpsi * cpsi);
+    psi = atan2(spsi, cpsi);
+    beta = atan2(wy, wx);
+    q[0] = wrap_pi(atan2(tip[1], tip[0]) -
+                   atan2(rho * spsi, l[0] + rho * cpsi));
+    q[1] = wrap_pi(psi - beta);
+    q[2] = theta3;
+    *sin_psi = spsi;
+    return 1;
+}
+
+int jdt_ik(const jdt_robot *r, const double tip[2], double theta3, int elbow,
+           double q[3], jdt_error *err)
+{
+    int rc;
+    double s;
+    if ((rc = jdt_robot_validate(r, err)))
+        return rc;
+    if (!tip || !q)
+        return err_set(err, JDT_E_NULL, "%s is NULL", tip ? "q" : "tip");
+    if (elbow != 1 && elbow != -1)
+        return err_set(err, JDT_E_ELBOW, "elbow = %d: must be +1 or -1",
+                       elbow);
+    if (!isfinite(tip[0]) || !isfinite(tip[1]) || !isfinite(theta3))
+        return err_set(err, JDT_E_ARGUMENT,
+                       "tip = (%.17g, %.17g), theta3 = %.17g: must be finite",
+                       tip[0], tip[1], theta3);
+    if (!ik_virtual(r->length, tip, theta3, elbow, q, &s))
+        return err_set(err, JDT_E_INFEASIBLE,
+                       "tip (%.17g, %.17g) is out of reach with theta3 = %.17g",
+                       tip[0], tip[1], theta3);
+    return JDT_OK;
+}
+
+int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
+{
+    const double *l = c->arm.l;
+    const arm_coef *k = &c->arm;
+    double x[2], ex[3], ey[3], J1[2], J2[2], J3[2], det, f3;
+    int i, ok;
+
+    path_point(&c->path, t, x, r->xd, r->xdd);
+    ok = ik_virtual(l, x, theta3, c->elbow, r->theta, &r->sin_psi);
+    r->ik = ok;
+    if (!ok) {
+        r->feasible = 0;
+        r->sin_psi = 0.0;
+        r->a1 = 0.0;
+        return 0;
+    }
+    r->phi[0] = r->theta[0];
+    r->phi[1] = r->phi[0] + r->theta[1];
+    r->phi[2] = r->phi[1] + theta3;
+    for (i = 0; i < 3; i++) {
+        ex[i] = l[i] * cos(r->phi[i]);
+        ey[i] = l[i] * sin(r->phi[i]);
+    }
+    J3[0] = -ey[2];
+    J3[1] = ex[2];
+    J2[0] = J3[0] - ey[1];
+    J2[1] = J3[1] + ex[1];
+    J1[0] = J2[0] - ey[0];
+    J1[1] = J2[1] + ex[0];
+    det = J1[0] * J2[1] - J2[0] * J1[1];
+    r->Jinv[0] = J2[1] / det;
+    r->Jinv[1] = -J2[0] / det;
+    r->Jinv[2] = -J1[1] / det;
+    r->Jinv[3] = J1[0] / det;
+    r->f[0] = -(r->Jinv[0] * J3[0] + r->Jinv[1] * J3[1]);
+    r->f[1] = -(r->Jinv[2] * J3[0] + r->Jinv[3] * J3[1]);
+    r->v0[0] = r->Jinv[0] * r->xd[0] + r->Jinv[1] * r->xd[1];
+    r->v0[1] = r->Jinv[2] * r->xd[0] + r->Jinv[3] * r->xd[1];
+
+    r->s2 = sin(r->theta[1]);
+    r->c2 = cos(r->theta[1]);
+    r->s3 = sin(theta3);
+    r->c3 = cos(theta3);
+    r->s23 = sin(r->theta[1] + theta3);
+    r->c23 = cos(r->theta[1] + theta3);
+    r->D = arm_inertia_eval(k, r->c2, r->c3, r->c23);
+    {
+        const double fv[3] = {r->f[0], r->f[1], 1.0};
+        arm_mul(&r->D, fv, r->tau1);
+    }
+    r->taud1[0] = r->tau1[0] - k->d1 * r->f[0];
+    r->taud1[1] = r->tau1[1] - k->d2 * r->f[1];
+    r->taud1[2] = r->tau1[2] - k->d3;
+    r->a1 = r->tau1[2];
+    f3 = fabs(r->sin_psi);
+    r->feasible = f3 >= c->sing_min && fabs(r->a1) >= c->a1_min;
+    return r->feasible;
+}
+
+void task_state_eval(const task_ctx *c, const task_row *r, double w3,
+                     task_state *s)
+{
+    const arm_coef *k = &c->arm;
+    const double *l = k->l;
+    double w[3], a[2], h[3], jx = 0.0, jy = 0.0;
+    int i;
+    s->dtheta[0] = r->v0[0] + r->f[0] * w3;
+    s->dtheta[1] = r->v0[1] + r->f[1] * w3;
+    s->dtheta[2] = w3;
+    w[0] = s->dtheta[0];
+    w[1] = w[0] + s->dtheta[1];
+    w[2] = w[1] + w3;
+    for (i = 0; i < 3; i++) {
+        const double w2 = w[i] * w[i] * l[i];
+        jx -= w2 * cos(r->phi[i]);
+        jy -= w2 * sin(r->phi[i]);
+    }
+    a[0] = r->xdd[0] - jx;
+    a[1] = r->xdd[1] - jy;
+    s->ddtheta0[0] = r->Jinv[0] * a[0] + r->Jinv[1] * a[1];
+    s->ddtheta0[1] = r->Jinv[2] * a[0] + r->Jinv[3] * a[1];
+    s->ddtheta0[2] = 0.0;
+    arm_bias_eval(k, r->s2, r->s3, r->s23, s->dtheta[0], s->dtheta[1], w3, h);
+    arm_mul(&r->D, s->ddtheta0, s->tau0);
+    for (i = 0; i < 3; i++)
+        s->tau0[i] += h[i];
+    s->taud0[0] = s->tau0[0] - k->d1 * s->ddtheta0[0];
+    s->taud0[1] = s->tau0[1] - k->d2 * s->ddtheta0[1];
+    s->taud0[2] = s->tau0[2];
+    s->a0 = s->tau0[2];
+}
+
+int jdt_resolve(const jdt_problem *p, double t, double theta3, double dtheta3,
+                jdt_resolved *out, jdt_error *err)
+{
+    task_ctx c;
+    task_row r;
+    task_state s;
+    int rc, i;
+    if (!p || !out)
+        return err_set(err, JDT_E_NULL, "%s is NULL", p ? "out" : "problem");
+    if ((rc = jdt_robot_validate(&p->robot, err)) ||
+        (rc = path_validate(&p->path, err)))
+        return rc;
+    if (p->elbow != 1 && p->elbow != -1)
+        return err_set(err, JDT_E_ELBOW, "elbow = %d: must be +1 or -1",
+                       p->elbow);
+    if (!(isfinite(p->sing_min) && p->sing_min > 0.0))
+        return err_set(err, JDT_E_THRESHOLD,
+                       "sing_min = %.17g: must be finite and > 0", p->sing_min);
+    if (!(isfinite(p->a1_min) && p->a1_min > 0.0))
+        return err_set(err, JDT_E_THRESHOLD,
+                       "a1_min = %.17g: must be finite and > 0", p->a1_min);
+    if (!isfinite(t) || !isfinite(theta3) || !isfinite(dtheta3))
+        return err_set(err, JDT_E_ARGUMENT,
+                       "t = %.17g, theta3 = %.17g, dtheta3 = %.17g: must be "
+                       "finite",
+                       t, theta3, dtheta3);
+    task_ctx_init(&c, p);
+    task_row_eval(&c, t, theta3, &r);
+    {
+        double x[2];
+        path_point(&p->path, t, x, NULL, NULL);
+        if (!r.ik) {
+            /* no IK at all */
+            for (i = 0; i < 3; i++)
+                out->theta[i] = NAN;
+            out->theta[2] = theta3;
+            out->sin_psi = 0.0;
+            out->a1 = 0.0;
+            return err_set(err, JDT_E_INFEASIBLE,
+                           "no inverse kinematics at t = %.17g: tip (%.17g, "
+                           "%.17g) out of reach with theta3 = %.17g",
+                           t, x[0], x[1], theta3);
+        }
+    }
+    task_state_eval(&c, &r, dtheta3, &s);
+    for (i = 0; i < 3; i++) {
+        out->theta[i] = r.theta[i];
+        out->dtheta[i] = s.dtheta[i];
+        out->ddtheta0[i] = s.ddtheta0[i];
+        out->tau0[i] = s.tau0[i];
+        out->tau1[i] = r.tau1[i];
+        out->tau_d0[i] = s.taud0[i];
+        out->tau_d1[i] = r.taud1[i];
+    }
+    out->ddtheta1[0] = r.f[0];
+    out->ddtheta1[1] = r.f[1];
+    out->ddtheta1[2] = 1.0;
+    out->a0 = s.a0;
+    out->a1 = r.a1;
+    out->sin_psi = r.sin_psi;
+    out->tip[0] = c.arm.l[0] * cos(r.phi[0]) + c.arm.l[1] * cos(r.phi[1]) +
+                  c.arm.l[2] * cos(r.phi[2]);
+    out->tip[1] = c.arm.l[0] * sin(r.phi[0]) + c.arm.l[1] * sin(r.phi[1]) +
+                  c.arm.l[2] * sin(r.phi[2]);
+    if (!r.feasible) {
+        if (fabs(r.sin_psi) < p->sing_min)
+            return err_set(err, JDT_E_INFEASIBLE,
+                           "near-singular at t = %.17g, theta3 = %.17g: "
+                           "|sin(psi)| = %.3g < sing_min = %.3g",
+                           t, theta3, fabs(r.sin_psi), p->sing_min);
+        return err_set(err, JDT_E_INFEASIBLE,
+                       "tau3 cannot act at t = %.17g, theta3 = %.17g: |a1| = "
+                       "%.3g < a1_min = %.3g",
+                       t, theta3, fabs(r.a1), p->a1_min);
+    }
+    return JDT_OK;
+}

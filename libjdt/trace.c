@@ -1,0 +1,147 @@
+/*
+ * trace.c - follow a stored policy forward from an initial state.
+ *
+ * The state is propagated continuously with step_state(), the solver's
+ * integrator; only the control is read from the policy (nearest node, or
+ * tau3 interpolated bilinearly for bilinear-mode policies).
+ */
+#include "internal.h"
+
+/* tau3 to apply at stage k from state (th, w); returns 0 if none. */
+static int policy_tau3(const jdt_policy *pol, int32_t k, double th, double w,
+                       double *tau3)
+{
+    const jdt_grid *g = &pol->problem.grid;
+    const double hth = axis_step(&g->theta3), hw = axis_step(&g->dtheta3);
+    const double hu = axis_step(&g->tau3);
+    const size_t nw = (size_t)g->dtheta3.n;
+    const int16_t *slab = pol->controls + (size_t)k * pol->slab_elems;
+    int32_t i, j;
+    if (th < g->theta3.min)
+        th = g->theta3.min;
+    if (th > g->theta3.max)
+        th = g->theta3.max;
+    if (w < g->dtheta3.min)
+        w = g->dtheta3.min;
+    if (w > g->dtheta3.max)
+        w = g->dtheta3.max;
+    if (pol->problem.interp == JDT_INTERP_BILINEAR) {
+        double fx, fy, wt[4], acc = 0.0;
+        int16_t c[4];
+        int q, ok = 1;
+        i = axis_cell(&g->theta3, hth, th, &fx);
+        j = axis_cell(&g->dtheta3, hw, w, &fy);
+        c[0] = slab[(size_t)i * nw + (size_t)j];
+        c[1] = slab[(size_t)i * nw + (size_t)j + 1];
+        c[2] = slab[(size_t)(i + 1) * nw + (size_t)j];
+        c[3] = slab[(size_t)(i + 1) * nw + (size_t)j + 1];
+        wt[0] = (1.0 - fx) * (1.0 - fy);
+        wt[1] = (1.0 - fx) * fy;
+        wt[2] = fx * (1.0 - fy);
+        wt[3] = fx * fy;
+        for (q = 0; q < 4; q++) {
+            if (wt[q] > 0.0) {
+                if (c[q] < 0)
+                    ok = 0;
+                else
+                    acc += wt[q] * (g->tau3.min + (double)c[q] * hu);
+            }
+        }
+        if (ok) {
+            *tau3 = acc;
+            return 1;
+        }
+    }
+    i = axis_nearest(&g->theta3, hth, th);
+    j = axis_nearest(&g->dtheta3, hw, w);
+    {
+        const int16_t c = slab[(size_t)i * nw + (size_t)j];
+        if (c < 0)
+            return 0;
+        *tau3 = g->tau3.min + (double)c * hu;
+    }
+    return 1;
+}
+
+int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
+              jdt_trace_row *rows, size_t nrows, jdt_trace_summary *summary,
+              jdt_error *err)
+{
+    const jdt_problem *p;
+    task_ctx c;
+    double dt, th = theta3, w = dtheta3;
+    jdt_trace_summary s;
+    int32_t N, k;
+    int rc, q;
+
+    if (!pol || !rows)
+        return err_set(err, JDT_E_NULL, "%s is NULL", pol ? "rows" : "policy");
+    p = &pol->problem;
+    N = p->grid.stages;
+    if (nrows < (size_t)N)
+        return err_set(err, JDT_E_ARGUMENT,
+                       "nrows = %zu: the policy has %ld stages", nrows,
+                       (long)N);
+    if ((rc = jdt_policy_cost0(pol, theta3, dtheta3, &s.dp_cost, err)))
+        return rc;
+    task_ctx_init(&c, p);
+    dt = p->path.duration / (double)(N - 1);
+    s.traced_cost = s.int_P1 = s.int_P2 = 0.0;
+    s.peak_P1 = s.peak_P2 = 0.0;
+    s.max_abs_dtheta[0] = s.max_abs_dtheta[1] = s.max_abs_dtheta[2] = 0.0;
+
+    for (k = 0; k < N; k++) {
+        const double t = p->path.duration * (double)k / (double)(N - 1);
+        jdt_trace_row *R = rows + k;
+        task_row r;
+        task_state st;
+        double tau3, alpha;
+        if (!task_row_eval(&c, t, th, &r))
+            return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
+                           "stage %ld (t = %.17g s): theta3 = %.17g is "
+                           "infeasible (%s)",
+                           (long)k, t, th,
+                           !r.ik ? "no inverse kinematics"
+                           : fabs(r.sin_psi) < p->sing_min ? "near-singular"
+                                                           : "|a1| < a1_min");
+        if (!policy_tau3(pol, k, th, w, &tau3))
+            return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
+                           "stage %ld (t = %.17g s): the policy has no "
+                           "admissible control at (theta3, dtheta3) = (%.17g, "
+                           "%.17g)",
+                           (long)k, t, th, w);
+        task_state_eval(&c, &r, w, &st);
+        alpha = (tau3 - st.a0) / r.a1;
+        R->t = t;
+        R->P1 = R->P2 = 0.0;
+        for (q = 0; q < 3; q++) {
+            const double f = q < 2 ? r.f[q] : 1.0;
+            R->theta[q] = r.theta[q];
+            R->dtheta[q] = st.dtheta[q];
+            R->ddtheta[q] = st.ddtheta0[q] + f * alpha;
+            R->tau[q] = st.tau0[q] + r.tau1[q] * alpha;
+            R->tau_d[q] = st.taud0[q] + r.taud1[q] * alpha;
+            R->P1 += R->tau_d[q] * R->tau_d[q];
+            R->P2 += R->tau[q] * R->tau[q];
+            if (fabs(st.dtheta[q]) > s.max_abs_dtheta[q])
+                s.max_abs_dtheta[q] = fabs(st.dtheta[q]);
+        }
+        R->tip[0] = c.arm.l[0] * cos(r.phi[0]) + c.arm.l[1] * cos(r.phi[1]) +
+                    c.arm.l[2] * cos(r.phi[2]);
+        R->tip[1] = c.arm.l[0] * sin(r.phi[0]) + c.arm.l[1] * sin(r.phi[1]) +
+                    c.arm.l[2] * sin(r.phi[2]);
+        if (R->P1 > s.peak_P1)
+            s.peak_P1 = R->P1;
+        if (R->P2 > s.peak_P2)
+            s.peak_P2 = R->P2;
+        if (k < N - 1) {
+            s.int_P1 += dt * R->P1;
+            s.int_P2 += dt * R->P2;
+            step_state(th, w, alpha, dt, &th, &w);
+        }
+    }
+    s.traced_cost = p->criterion == JDT_CRITERION_P1 ? s.int_P1 : s.int_P2;
+    if (summary)
+        *summary = s;
+    return JDT_OK;
+}
