@@ -5,8 +5,8 @@
  *  - t_k = duration * k / (N - 1), dt = duration / (N - 1); node i of an
  *    axis is min + i * step; control c is tau3.min + c * tau3.step.
  *  - From a feasible node at stage k < N-1 with control u:
- *      alpha = (u - a0) / a1
- *      theta' = theta + w dt + alpha dt^2 / 2,  w' = w + alpha dt
+ *      alpha = (u - a0) * (1 / a1)
+ *      theta' = theta + w dt + alpha * (0.5 dt^2),  w' = w + alpha dt
  *    cost = dt * P(alpha) + V_{k+1}(theta', w'), where the successor must lie
  *    in the grid box (else +inf) and V_{k+1} is read by lookup_cost().
  *  - V_{N-1}(theta, w) = 0 if |w| <= terminal_tol and the theta-lookup of
@@ -107,14 +107,14 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         inv_a1 = 1.0 / r.a1;
         for (u = 0; u < c->nu; u++) {
             const double tau3 = c->au->min + (double)u * c->hu;
-            const double alpha = (tau3 - s.a0) * inv_a1;
+            const double alpha = control_alpha(tau3, s.a0, inv_a1);
             const double P = q[0] + alpha * (q[1] + alpha * q[2]);
             double cost;
             if (last) {
                 cost = P;
             } else {
-                const double th2 = th + w * dt + alpha * half_dt2;
-                const double w2 = w + alpha * dt;
+                double th2, w2;
+                step_state(th, w, alpha, dt, half_dt2, &th2, &w2);
                 if (!(th2 >= thmin && th2 <= thmax && w2 >= wmin && w2 <= wmax))
                     continue;
                 cost = dt * P +

@@ -196,11 +196,18 @@ static inline int32_t axis_cell(const jdt_axis *a, double h, double x,
     return i;
 }
 
-/* The integrator shared by solver and trace: constant alpha over dt. */
-static inline void step_state(double th, double w, double alpha, double dt,
-                              double *th_next, double *w_next)
+/* The model shared by solver and trace, written once so both round alike:
+ * the free acceleration of control tau3 is alpha = (tau3 - a0) * (1 / a1),
+ * and the integrator holds alpha constant over dt (half_dt2 = 0.5 dt^2). */
+static inline double control_alpha(double tau3, double a0, double inv_a1)
 {
-    *th_next = th + w * dt + 0.5 * alpha * dt * dt;
+    return (tau3 - a0) * inv_a1;
+}
+
+static inline void step_state(double th, double w, double alpha, double dt,
+                              double half_dt2, double *th_next, double *w_next)
+{
+    *th_next = th + w * dt + alpha * half_dt2;
     *w_next = w + alpha * dt;
 }
 

@@ -111,7 +111,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                            "%.17g)",
                            (long)k, t, th, w);
         task_state_eval(&c, &r, w, &st);
-        alpha = (tau3 - st.a0) / r.a1;
+        alpha = control_alpha(tau3, st.a0, 1.0 / r.a1);
         R->t = t;
         R->P1 = R->P2 = 0.0;
         for (q = 0; q < 3; q++) {
@@ -137,7 +137,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
         if (k < N - 1) {
             s.int_P1 += dt * R->P1;
             s.int_P2 += dt * R->P2;
-            step_state(th, w, alpha, dt, &th, &w);
+            step_state(th, w, alpha, dt, 0.5 * dt * dt, &th, &w);
         }
     }
     s.traced_cost = p->criterion == JDT_CRITERION_P1 ? s.int_P1 : s.int_P2;
