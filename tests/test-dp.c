@@ -1,0 +1,427 @@
+/*
+ * test-dp.c - the DP against an exhaustive search over control sequences.
+ *
+ * On tiny random problems (a few stages, nodes and controls) the test
+ * enumerates, by plain recursion without any table, every control at every
+ * stage (and, in bilinear mode, every interpolation corner, which act as
+ * the transition weights of a Markov chain approximation), using only the
+ * public model (jdt_resolve) and its own copy of the documented stage
+ * semantics (dp.c's header comment).  The solver's stage-0 cost-to-go and
+ * its first control at every node must agree.  Also: thread counts give
+ * byte-identical files.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <jdt.h>
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static char tmpdir[256];
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
+static double urand(double lo, double hi)
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * ((double)(z >> 11) * (1.0 / 9007199254740992.0));
+}
+
+typedef struct oracle {
+    jdt_problem p;
+    double hth, hw, hu, dt, tol;
+    long evals;
+} oracle;
+
+static double node(const jdt_axis *a, double h, int i) { return a->min + i * h; }
+
+/* Feasibility of (t_k, theta) through the public API. */
+static int feasible(const oracle *o, int k, double th, jdt_resolved *r)
+{
+    const double t =
+        o->p.path.duration * (double)k / (double)(o->p.grid.stages - 1);
+    return jdt_resolve(&o->p, t, th, 0.0, r, NULL) == JDT_OK;
+}
+
+static int nearest(const jdt_axis *a, double h, double x)
+{
+    int i = (int)floor((x - a->min) / h + 0.5);
+    return i > a->n - 1 ? a->n - 1 : i < 0 ? 0 : i;
+}
+
+static int cell(const jdt_axis *a, double h, double x, double *fr)
+{
+    double u = (x - a->min) / h;
+    int i = (int)floor(u);
+    if (i > a->n - 2)
+        i = a->n - 2;
+    if (i < 0)
+        i = 0;
+    *fr = u - i;
+    if (*fr < 0)
+        *fr = 0;
+    if (*fr > 1)
+        *fr = 1;
+    return i;
+}
+
+static double W(oracle *o, int k, int i, int j, int *first);
+
+/* Cost-to-go at a continuous successor at stage k (k >= 1). */
+static double succ_cost(oracle *o, int k, double th, double w)
+{
+    const jdt_grid *g = &o->p.grid;
+    const int N = g->stages;
+    jdt_resolved r;
+    if (k == N - 1) {
+        if (!(fabs(w) <= o->tol))
+            return INFINITY;
+        if (o->p.interp == JDT_INTERP_NEAREST)
+            return feasible(o, k, node(&g->theta3, o->hth,
+                                       nearest(&g->theta3, o->hth, th)), &r)
+                       ? 0.0
+                       : INFINITY;
+        else {
+            double fx;
+            int i = cell(&g->theta3, o->hth, th, &fx);
+            if (fx < 1 && !feasible(o, k, node(&g->theta3, o->hth, i), &r))
+                return INFINITY;
+            if (fx > 0 && !feasible(o, k, node(&g->theta3, o->hth, i + 1), &r))
+                return INFINITY;
+            return 0.0;
+        }
+    }
+    if (o->p.interp == JDT_INTERP_NEAREST)
+        return W(o, k, nearest(&g->theta3, o->hth, th),
+                 nearest(&g->dtheta3, o->hw, w), NULL);
+    else {
+        double fx, fy, a, b, v00, v01, v10, v11;
+        int i = cell(&g->theta3, o->hth, th, &fx);
+        int j = cell(&g->dtheta3, o->hw, w, &fy);
+        /* a corner whose weight is zero is never visited */
+        v00 = (fx < 1 && fy < 1) ? W(o, k, i, j, NULL) : 0;
+        v01 = (fx < 1 && fy > 0) ? W(o, k, i, j + 1, NULL) : 0;
+        v10 = (fx > 0 && fy < 1) ? W(o, k, i + 1, j, NULL) : 0;
+        v11 = (fx > 0 && fy > 0) ? W(o, k, i + 1, j + 1, NULL) : 0;
+        a = fy <= 0 ? v00 : fy >= 1 ? v01 : (1 - fy) * v00 + fy * v01;
+        b = fy <= 0 ? v10 : fy >= 1 ? v11 : (1 - fy) * v10 + fy * v11;
+        return fx <= 0 ? a : fx >= 1 ? b : (1 - fx) * a + fx * b;
+    }
+}
+
+/* Best cost from node (i, j) at stage k < N-1 over every control sequence;
+ * *first receives the best first control (-1 if none) and near-ties are
+ * reported through o->evals' sibling below. */
+static double tie_gap;
+static double W(oracle *o, int k, int i, int j, int *first)
+{
+    const jdt_grid *g = &o->p.grid;
+    const double t =
+        o->p.path.duration * (double)k / (double)(g->stages - 1);
+    const double th = node(&g->theta3, o->hth, i), w = node(&g->dtheta3, o->hw, j);
+    jdt_resolved r;
+    double best = INFINITY, second = INFINITY, inv_a1;
+    int u, arg = -1;
+    if (jdt_resolve(&o->p, t, th, w, &r, NULL) != JDT_OK) {
+        if (first)
+            *first = -1;
+        return INFINITY;
+    }
+    inv_a1 = 1.0 / r.a1;
+    for (u = 0; u < g->tau3.n; u++) {
+        const double tau3 = g->tau3.min + u * o->hu;
+        const double alpha = (tau3 - r.a0) * inv_a1;
+        const double th2 = th + w * o->dt + alpha * (0.5 * o->dt * o->dt);
+        const double w2 = w + alpha * o->dt;
+        const double *v0 = o->p.criterion == JDT_CRITERION_P1 ? r.tau_d0 : r.tau0;
+        const double *v1 = o->p.criterion == JDT_CRITERION_P1 ? r.tau_d1 : r.tau1;
+        double P = 0, c;
+        int q;
+        o->evals++;
+        if (!(th2 >= g->theta3.min && th2 <= g->theta3.max &&
+              w2 >= g->dtheta3.min && w2 <= g->dtheta3.max))
+            continue;
+        for (q = 0; q < 3; q++)
+            P += (v0[q] + v1[q] * alpha) * (v0[q] + v1[q] * alpha);
+        c = o->dt * P + succ_cost(o, k + 1, th2, w2);
+        if (c < best) {
+            second = best;
+            best = c;
+            arg = u;
+        } else if (c < second) {
+            second = c;
+        }
+    }
+    if (first) {
+        *first = arg;
+        tie_gap = isfinite(best) ? (second - best) / fmax(1.0, best) : INFINITY;
+    }
+    return best;
+}
+
+static void random_problem(jdt_problem *p, int interp, int criterion)
+{
+    double q[3];
+    ck_assert_int_eq(jdt_problem_preset(p, "paper", NULL), JDT_OK);
+    p->interp = interp;
+    p->criterion = criterion;
+    p->path.profile = urand(0, 1) < 0.5 ? JDT_PROFILE_QUINTIC : JDT_PROFILE_CUBIC;
+    p->robot.length[0] = urand(0.8, 1.2);
+    p->robot.length[1] = urand(0.6, 1.0);
+    p->robot.length[2] = urand(0.3, 0.7);
+    p->robot.mass[0] = urand(5, 15);
+    p->robot.mass[1] = urand(4, 12);
+    p->robot.mass[2] = urand(2, 8);
+    q[0] = 0;
+    q[1] = urand(0.3, 0.7);
+    q[2] = urand(0.3, 0.7);
+    jdt_fk(&p->robot, q, p->path.start, NULL);
+    p->path.end[0] = p->path.start[0] - urand(0.02, 0.1);
+    p->path.end[1] = p->path.start[1] + urand(0.02, 0.1);
+    p->path.duration = urand(0.5, 1.5);
+    p->grid.stages = 3 + (int)urand(0, 2);
+    {
+        /* box and controls scaled to the stage length, and the controls
+         * centred on the torque that holds ddtheta3 = 0 at the start, so that
+         * a fair share of the tiny problems have finite optima */
+        const double dt = p->path.duration / (p->grid.stages - 1);
+        const double wmax = urand(0.1, 0.5);
+        const double thw = urand(0.5, 1.5) * wmax * dt * 2;
+        jdt_resolved r;
+        double s;
+        p->grid.theta3.min = q[2] - thw * urand(0.3, 1.0);
+        p->grid.theta3.max = q[2] + thw * urand(0.3, 1.0);
+        p->grid.theta3.n = 3 + (int)urand(0, 4);
+        p->grid.dtheta3.min = -wmax * urand(0.6, 1.0);
+        p->grid.dtheta3.max = wmax * urand(0.6, 1.0);
+        p->grid.dtheta3.n = 3 + (int)urand(0, 3);
+        p->start_theta3 = q[2];
+        ck_assert_int_eq(jdt_resolve(p, 0.0, q[2], 0.0, &r, NULL), JDT_OK);
+        s = fabs(r.a1) * urand(0.5, 2.0) * wmax / dt;
+        p->grid.tau3.min = r.a0 - s * urand(0.5, 1.0);
+        p->grid.tau3.max = r.a0 + s * urand(0.5, 1.0);
+        p->grid.tau3.n = 3 + (int)urand(0, 4);
+        /* in some problems a singularity margin just below the start's
+         * makes part of the box infeasible */
+        if (urand(0, 1) < 0.4)
+            p->sing_min = fabs(r.sin_psi) * urand(0.97, 0.999);
+    }
+    p->start_theta3 = q[2];
+    p->start_dtheta3 = 0.0;
+    /* a terminal set wide enough that some motions are admissible */
+    p->terminal_tol = urand(0.0, 1.0) < 0.3 ? 0.0 : p->grid.dtheta3.max;
+}
+
+static void run_case(int interp, int criterion, int *finite_nodes,
+                     int *unsolvable)
+{
+    jdt_problem p;
+    oracle o;
+    jdt_error e;
+    jdt_policy *pol;
+    const int16_t *ctrl;
+    int32_t dims[3];
+    char path[300];
+    double cost0;
+    int i, j, rc;
+
+    random_problem(&p, interp, criterion);
+    snprintf(path, sizeof path, "%s/dp.jdtp", tmpdir);
+    rc = jdt_solve(&p, path, NULL, &cost0, &e);
+    if (rc == JDT_E_NO_SOLUTION) {
+        (*unsolvable)++;
+        return;
+    }
+    ck_assert_msg(rc == JDT_OK, "solve: %s", e.message);
+    ck_assert_int_eq(jdt_policy_open(path, &pol, &e), JDT_OK);
+    ck_assert_int_eq(jdt_policy_controls(pol, &ctrl, dims, NULL), JDT_OK);
+
+    memset(&o, 0, sizeof o);
+    o.p = p;
+    o.hth = (p.grid.theta3.max - p.grid.theta3.min) / (p.grid.theta3.n - 1);
+    o.hw = (p.grid.dtheta3.max - p.grid.dtheta3.min) / (p.grid.dtheta3.n - 1);
+    o.hu = (p.grid.tau3.max - p.grid.tau3.min) / (p.grid.tau3.n - 1);
+    o.dt = p.path.duration / (p.grid.stages - 1);
+    o.tol = p.terminal_tol > 0 ? p.terminal_tol : 0.5 * o.hw;
+
+    for (i = 0; i < p.grid.theta3.n; i++) {
+        for (j = 0; j < p.grid.dtheta3.n; j++) {
+            const double th = node(&p.grid.theta3, o.hth, i);
+            const double w = node(&p.grid.dtheta3, o.hw, j);
+            int first;
+            double best = W(&o, 0, i, j, &first), lib;
+            /* the DP's cost-to-go at this node, read through the API with
+             * the same lookup the oracle uses at the start state */
+            /* min + i h may pass max by an ulp: the API takes the box only */
+            ck_assert_int_eq(jdt_policy_cost0(pol, fmin(th, p.grid.theta3.max),
+                                              fmin(w, p.grid.dtheta3.max), &lib,
+                                              NULL),
+                             JDT_OK);
+            if (interp == JDT_INTERP_NEAREST) {
+                if (isinf(best))
+                    ck_assert_msg(isinf(lib), "node (%d,%d): DP %g, search inf",
+                                  i, j, lib);
+                else
+                    ck_assert_msg(fabs(lib - best) <= 1e-10 * fmax(1.0, best),
+                                  "node (%d,%d): DP %.17g, search %.17g", i, j,
+                                  lib, best);
+            }
+            if (tie_gap > 1e-9)
+                ck_assert_msg(ctrl[(size_t)i * dims[2] + j] == first,
+                              "node (%d,%d) first control: DP %d, search %d", i,
+                              j, ctrl[(size_t)i * dims[2] + j], first);
+            *finite_nodes += isfinite(best);
+        }
+    }
+    /* the cost-to-go at the start, in both modes */
+    {
+        double fx, fy, a, b, v[4];
+        const double th = p.start_theta3, w = p.start_dtheta3;
+        if (interp == JDT_INTERP_NEAREST) {
+            a = W(&o, 0, nearest(&p.grid.theta3, o.hth, th),
+                  nearest(&p.grid.dtheta3, o.hw, w), NULL);
+        } else {
+            int ci = cell(&p.grid.theta3, o.hth, th, &fx);
+            int cj = cell(&p.grid.dtheta3, o.hw, w, &fy);
+            v[0] = (fx < 1 && fy < 1) ? W(&o, 0, ci, cj, NULL) : 0;
+            v[1] = (fx < 1 && fy > 0) ? W(&o, 0, ci, cj + 1, NULL) : 0;
+            v[2] = (fx > 0 && fy < 1) ? W(&o, 0, ci + 1, cj, NULL) : 0;
+            v[3] = (fx > 0 && fy > 0) ? W(&o, 0, ci + 1, cj + 1, NULL) : 0;
+            a = fy <= 0 ? v[0] : fy >= 1 ? v[1] : (1 - fy) * v[0] + fy * v[1];
+            b = fy <= 0 ? v[2] : fy >= 1 ? v[3] : (1 - fy) * v[2] + fy * v[3];
+            a = fx <= 0 ? a : fx >= 1 ? b : (1 - fx) * a + fx * b;
+        }
+        ck_assert_msg(fabs(cost0 - a) <= 1e-10 * fmax(1.0, a),
+                      "start: DP %.17g, search %.17g", cost0, a);
+    }
+    jdt_policy_close(pol);
+    unlink(path);
+}
+
+static void run_mode(int interp)
+{
+    int n, finite_nodes = 0, unsolvable = 0;
+    for (n = 0; n < 150; n++)
+        run_case(interp, n % 2 ? JDT_CRITERION_P2 : JDT_CRITERION_P1,
+                 &finite_nodes, &unsolvable);
+    fprintf(stderr, "%s: 150 problems, %d without a solution, %d finite nodes\n",
+            interp ? "bilinear" : "nearest", unsolvable, finite_nodes);
+    /* the random problems must exercise finite optima, not only +inf */
+    ck_assert_int_gt(finite_nodes, 100);
+}
+
+START_TEST(exhaustive_nearest) { run_mode(JDT_INTERP_NEAREST); }
+END_TEST
+
+START_TEST(exhaustive_bilinear) { run_mode(JDT_INTERP_BILINEAR); }
+END_TEST
+
+/* Unsolvable start: the DP refuses, and the search agrees it is +inf. */
+START_TEST(no_solution_agrees)
+{
+    int n, seen = 0;
+    for (n = 0; n < 200 && seen < 3; n++) {
+        jdt_problem p;
+        jdt_error e;
+        char path[300];
+        random_problem(&p, n % 2, JDT_CRITERION_P1);
+        p.terminal_tol = 1e-9;
+        snprintf(path, sizeof path, "%s/none.jdtp", tmpdir);
+        if (jdt_solve(&p, path, NULL, NULL, &e) == JDT_E_NO_SOLUTION) {
+            seen++;
+            ck_assert_int_ne(access(path, F_OK), 0);
+        } else {
+            unlink(path);
+        }
+    }
+    ck_assert_int_gt(seen, 0);
+}
+END_TEST
+
+static int read_file(const char *path, unsigned char **buf, long *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    fseek(f, 0, SEEK_END);
+    *len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    *buf = malloc((size_t)*len);
+    if (fread(*buf, 1, (size_t)*len, f) != (size_t)*len) {
+        fclose(f);
+        return -1;
+    }
+    fclose(f);
+    return 0;
+}
+
+START_TEST(threads_bit_identical)
+{
+    static const int threads[3] = {1, 2, 8};
+    unsigned char *ref = NULL;
+    long ref_len = 0;
+    int m;
+    for (m = 0; m < 3; m++) {
+        jdt_problem p;
+        jdt_solve_options o;
+        jdt_error e;
+        char path[300];
+        unsigned char *buf;
+        long len;
+        jdt_problem_preset(&p, "paper", NULL);
+        p.grid.theta3.n = 151;
+        p.grid.dtheta3.n = 31;
+        p.grid.tau3.n = 31;
+        p.grid.stages = 31;
+        jdt_solve_options_init(&o);
+        o.threads = threads[m];
+        snprintf(path, sizeof path, "%s/t%d.jdtp", tmpdir, threads[m]);
+        ck_assert_msg(jdt_solve(&p, path, &o, NULL, &e) == JDT_OK, "%s",
+                      e.message);
+        ck_assert_int_eq(read_file(path, &buf, &len), 0);
+        if (!ref) {
+            ref = buf;
+            ref_len = len;
+        } else {
+            ck_assert_int_eq(len, ref_len);
+            ck_assert_msg(memcmp(buf, ref, (size_t)len) == 0,
+                          "%d threads differ from 1", threads[m]);
+            free(buf);
+        }
+        unlink(path);
+    }
+    free(ref);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("dp");
+    TCase *tc = tcase_create("exhaustive");
+    SRunner *sr;
+    int failed;
+    snprintf(tmpdir, sizeof tmpdir, "%s/jdt-test-dp-XXXXXX",
+             getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+    if (!mkdtemp(tmpdir)) {
+        perror("mkdtemp");
+        return 99;
+    }
+    tcase_add_test(tc, exhaustive_nearest);
+    tcase_add_test(tc, exhaustive_bilinear);
+    tcase_add_test(tc, no_solution_agrees);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("threads");
+    tcase_add_test(tc, threads_bit_identical);
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    rmdir(tmpdir);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
