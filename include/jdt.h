@@ -367,8 +367,11 @@ typedef struct jdt_trace_summary {
  * (constant ddtheta3 over a stage).  Nearest-mode policies apply the
  * control of the nearest node; bilinear-mode policies interpolate tau3
  * bilinearly between the four surrounding nodes (the nearest node's control
- * where a neighbour has none).  rows must hold `stages` rows; summary may be
- * NULL.
+ * where a neighbour has none).  At the last transition (stage N-2), whose
+ * cost-to-go is known in closed form, the control is the exact Bellman
+ * minimum at the continuous state, so the motion ends in the terminal set
+ * |dtheta3| <= terminal_tol (the stored control is the fallback when no
+ * control reaches it).  rows must hold `stages` rows; summary may be NULL.
  * Errors: JDT_E_NULL, JDT_E_ARGUMENT, JDT_E_START_OUTSIDE,
  * JDT_E_START_INFEASIBLE, JDT_E_INFEASIBLE (the motion reached a state where
  * the policy has no control; the message names the stage). */

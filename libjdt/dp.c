@@ -46,32 +46,16 @@ typedef struct dp_ctx {
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
 } dp_ctx;
 
-/* Quadratic P(alpha) = q0 + alpha (q1 + alpha q2) of the criterion. */
-static void criterion_quad(int criterion, const task_row *r,
-                           const task_state *s, double q[3])
+static int feas_table(const void *ud, int32_t i)
 {
-    const double *v0 = criterion == JDT_CRITERION_P1 ? s->taud0 : s->tau0;
-    const double *v1 = criterion == JDT_CRITERION_P1 ? r->taud1 : r->tau1;
-    q[0] = v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2];
-    q[1] = 2.0 * (v0[0] * v1[0] + v0[1] * v1[1] + v0[2] * v1[2]);
-    q[2] = v1[0] * v1[0] + v1[1] * v1[1] + v1[2] * v1[2];
+    return ((const unsigned char *)ud)[i];
 }
 
 static double terminal_cost(const dp_ctx *c, double th, double w)
 {
-    if (!(fabs(w) <= c->tol))
-        return INFINITY;
-    if (c->p->interp == JDT_INTERP_NEAREST)
-        return c->term_feas[axis_nearest(c->ath, c->hth, th)] ? 0.0 : INFINITY;
-    else {
-        double fx;
-        const int32_t i = axis_cell(c->ath, c->hth, th, &fx);
-        if (fx < 1.0 && !c->term_feas[i])
-            return INFINITY;
-        if (fx > 0.0 && !c->term_feas[i + 1])
-            return INFINITY;
-        return 0.0;
-    }
+    return terminal_ok(c->p, c->hth, c->tol, th, w, feas_table, c->term_feas)
+               ? 0.0
+               : INFINITY;
 }
 
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.

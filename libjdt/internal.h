@@ -211,6 +211,25 @@ static inline void step_state(double th, double w, double alpha, double dt,
     *w_next = w + alpha * dt;
 }
 
+/* Quadratic P(alpha) = q[0] + alpha (q[1] + alpha q[2]) of the criterion
+ * at a state, from the affine torques of its row and state. */
+static inline void criterion_quad(int criterion, const task_row *r,
+                                  const task_state *s, double q[3])
+{
+    const double *v0 = criterion == JDT_CRITERION_P1 ? s->taud0 : s->tau0;
+    const double *v1 = criterion == JDT_CRITERION_P1 ? r->taud1 : r->tau1;
+    q[0] = v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2];
+    q[1] = 2.0 * (v0[0] * v1[0] + v0[1] * v1[1] + v0[2] * v1[2]);
+    q[2] = v1[0] * v1[0] + v1[1] * v1[1] + v1[2] * v1[2];
+}
+
+/* The terminal set at stage N-1: |w| <= tol and the theta lookup of the
+ * stage's node feasibility (nearest node; or both weighted bracketing
+ * nodes) is feasible.  feas(ud, i) tells whether theta node i is. */
+int terminal_ok(const jdt_problem *p, double hth, double tol, double th,
+                double w, int (*feas)(const void *ud, int32_t i),
+                const void *ud);
+
 /* Cost table lookup (row-major [n_theta][n_w]) with the inf rule: a corner
  * with zero weight is ignored, any other infinite corner gives +inf. */
 double lookup_cost(const double *V, const jdt_axis *ath, double hth,

@@ -2,8 +2,11 @@
  * trace.c - follow a stored policy forward from an initial state.
  *
  * The state is propagated continuously with step_state(), the solver's
- * integrator; only the control is read from the policy (nearest node, or
- * tau3 interpolated bilinearly for bilinear-mode policies).
+ * integrator; the control is read from the policy (nearest node, or tau3
+ * interpolated bilinearly for bilinear-mode policies), except at the last
+ * transition, whose cost-to-go is known in closed form: there the Bellman
+ * minimum is evaluated exactly at the continuous state, so the motion ends
+ * inside the terminal set whatever the lookup mode.
  */
 #include "internal.h"
 
@@ -63,6 +66,60 @@ static int policy_tau3(const jdt_policy *pol, int32_t k, double th, double w,
     return 1;
 }
 
+typedef struct final_feas {
+    const task_ctx *task;
+    const jdt_problem *p;
+    double hth, t;
+} final_feas;
+
+static int feas_direct(const void *ud, int32_t i)
+{
+    const final_feas *f = (const final_feas *)ud;
+    task_row r;
+    return task_row_eval(f->task, f->t, f->p->grid.theta3.min + (double)i * f->hth,
+                         &r);
+}
+
+/* The last transition's cost-to-go V_{N-1} is known in closed form (0 on
+ * the terminal set, +inf elsewhere), so the Bellman minimum is evaluated
+ * exactly at the continuous state instead of at a node.  Returns 0 if no
+ * control reaches the terminal set. */
+static int final_tau3(const task_ctx *c, const jdt_problem *p,
+                      const task_row *r, const task_state *st, double th,
+                      double w, double *tau3)
+{
+    const jdt_grid *g = &p->grid;
+    const int32_t N = g->stages;
+    const double dt = p->path.duration / (double)(N - 1), half_dt2 = 0.5 * dt * dt;
+    const double hu = axis_step(&g->tau3), inv_a1 = 1.0 / r->a1;
+    const double tol = problem_terminal_tol(p);
+    final_feas f;
+    double q[3], best = INFINITY;
+    int32_t u;
+    f.task = c;
+    f.p = p;
+    f.hth = axis_step(&g->theta3);
+    f.t = p->path.duration;
+    criterion_quad(p->criterion, r, st, q);
+    for (u = 0; u < g->tau3.n; u++) {
+        const double v = g->tau3.min + (double)u * hu;
+        const double alpha = control_alpha(v, st->a0, inv_a1);
+        double th2, w2, P;
+        step_state(th, w, alpha, dt, half_dt2, &th2, &w2);
+        if (!(th2 >= g->theta3.min && th2 <= g->theta3.max &&
+              w2 >= g->dtheta3.min && w2 <= g->dtheta3.max))
+            continue;
+        if (!terminal_ok(p, f.hth, tol, th2, w2, feas_direct, &f))
+            continue;
+        P = q[0] + alpha * (q[1] + alpha * q[2]);
+        if (P < best) {
+            best = P;
+            *tau3 = v;
+        }
+    }
+    return best < INFINITY;
+}
+
 int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
               jdt_trace_row *rows, size_t nrows, jdt_trace_summary *summary,
               jdt_error *err)
@@ -95,7 +152,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
         jdt_trace_row *R = rows + k;
         task_row r;
         task_state st;
-        double tau3, alpha;
+        double tau3 = 0.0, alpha;
         if (!task_row_eval(&c, t, th, &r))
             return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
                            "stage %ld (t = %.17g s): theta3 = %.17g is "
@@ -104,13 +161,14 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                            !r.ik ? "no inverse kinematics"
                            : fabs(r.sin_psi) < p->sing_min ? "near-singular"
                                                            : "|a1| < a1_min");
-        if (!policy_tau3(pol, k, th, w, &tau3))
+        task_state_eval(&c, &r, w, &st);
+        if (!(k == N - 2 && final_tau3(&c, p, &r, &st, th, w, &tau3)) &&
+            !policy_tau3(pol, k, th, w, &tau3))
             return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
                            "stage %ld (t = %.17g s): the policy has no "
                            "admissible control at (theta3, dtheta3) = (%.17g, "
                            "%.17g)",
                            (long)k, t, th, w);
-        task_state_eval(&c, &r, w, &st);
         alpha = control_alpha(tau3, st.a0, 1.0 / r.a1);
         R->t = t;
         R->P1 = R->P2 = 0.0;

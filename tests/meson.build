@@ -3,6 +3,7 @@ test_env = ['CK_DEFAULT_TIMEOUT=600']
 foreach t : [
     ['test-model', 'model'],
     ['test-dp', 'dp'],
+    ['test-trace', 'trace'],
   ]
   exe = executable(t[0], t[0] + '.c',
     dependencies: [libjdt_dep, check_dep, m_dep])
