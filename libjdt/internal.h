@@ -167,10 +167,11 @@ static inline double axis_step(const jdt_axis *a)
     return (a->max - a->min) / (double)(a->n - 1);
 }
 
-/* Nearest node index of x in [min, max] (caller guarantees the range). */
+/* Nearest node index of x in [min, max] (caller guarantees the range, so
+ * truncation equals floor after the clamp, without a libm call). */
 static inline int32_t axis_nearest(const jdt_axis *a, double h, double x)
 {
-    int32_t i = (int32_t)floor((x - a->min) / h + 0.5);
+    int32_t i = (int32_t)((x - a->min) / h + 0.5);
     if (i > a->n - 1)
         i = a->n - 1;
     if (i < 0)
@@ -183,7 +184,7 @@ static inline int32_t axis_cell(const jdt_axis *a, double h, double x,
                                 double *frac)
 {
     double u = (x - a->min) / h;
-    int32_t i = (int32_t)floor(u);
+    int32_t i = (int32_t)u; /* u >= -tiny: equals floor after the clamp */
     if (i > a->n - 2)
         i = a->n - 2;
     if (i < 0)
@@ -231,9 +232,39 @@ int terminal_ok(const jdt_problem *p, double hth, double tol, double th,
                 const void *ud);
 
 /* Cost table lookup (row-major [n_theta][n_w]) with the inf rule: a corner
- * with zero weight is ignored, any other infinite corner gives +inf. */
-double lookup_cost(const double *V, const jdt_axis *ath, double hth,
+ * with zero weight is ignored, any other infinite corner gives +inf.
+ * Inline: it is the solver's innermost call. */
+/* Blend two values with weight fr on b; a zero weight ignores its value,
+ * so an infinite neighbour only counts when it carries weight. */
+static inline double lookup_blend(double a, double b, double fr)
+{
+    if (fr <= 0.0)
+        return a;
+    if (fr >= 1.0)
+        return b;
+    return (1.0 - fr) * a + fr * b;
+}
+
+static inline double lookup_cost(const double *V, const jdt_axis *ath, double hth,
                    const jdt_axis *aw, double hw, int interp, double th,
-                   double w);
+                   double w)
+{
+    const size_t nw = (size_t)aw->n;
+    if (interp == JDT_INTERP_NEAREST) {
+        const int32_t i = axis_nearest(ath, hth, th);
+        const int32_t j = axis_nearest(aw, hw, w);
+        return V[(size_t)i * nw + (size_t)j];
+    } else {
+        double fx, fy;
+        const int32_t i = axis_cell(ath, hth, th, &fx);
+        const int32_t j = axis_cell(aw, hw, w, &fy);
+        const double *r0 = V + (size_t)i * nw + (size_t)j;
+        const double *r1 = r0 + nw;
+        const double a = lookup_blend(r0[0], r0[1], fy);
+        const double b = lookup_blend(r1[0], r1[1], fy);
+        return lookup_blend(a, b, fx);
+    }
+}
+
 
 #endif
