@@ -320,6 +320,8 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     w->path = malloc(n + 1);
     w->tmp = malloc(n + 32);
     w->dir = malloc(n + 2);
+    if (w->tmp)
+        w->tmp[0] = '\0';
     w->crc = calloc((size_t)p->grid.stages, sizeof *w->crc);
     if (!w->path || !w->tmp || !w->dir || !w->crc) {
         pf_abort(w);
@@ -328,10 +330,13 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     memcpy(w->path, path, n + 1);
     slash = strrchr(path, '/');
     base = slash ? slash + 1 : path;
-    if (*base == '\0') {
-        pf_abort(w);
-        return err_set(err, JDT_E_CREATE,
-                       "output path \"%s\" names a directory", path);
+    {
+        struct stat st;
+        if (*base == '\0' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
+            pf_abort(w);
+            return err_set(err, JDT_E_CREATE,
+                           "output path \"%s\" names a directory", path);
+        }
     }
     if (slash) {
         size_t dl = (size_t)(slash - path);

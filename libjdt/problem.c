@@ -115,16 +115,27 @@ int jdt_problem_validate(const jdt_problem *p, jdt_error *err)
                        "grid.tau3.n = %ld: at most 32767 controls fit an int16 "
                        "index",
                        (long)g->tau3.n);
-    /* nodes * stages * 2 bytes + the stage-0 cost (8 bytes a node) must fit
-     * a signed 64-bit file offset and this platform's size_t. */
-    nodes = (uint64_t)g->theta3.n * (uint64_t)g->dtheta3.n;
-    total = nodes * (uint64_t)g->stages;
-    if (total > (uint64_t)INT64_MAX / 4 || nodes > (uint64_t)SIZE_MAX / 16 ||
-        total > (uint64_t)SIZE_MAX / 4)
-        return err_set(err, JDT_E_GRID_OVERFLOW,
-                       "grid = %ld x %ld x %ld stages: the policy size "
-                       "overflows",
-                       (long)g->theta3.n, (long)g->dtheta3.n, (long)g->stages);
+    /* The whole file (header, nodes * stages int16, the stage-0 cost at 8
+     * bytes a node, a CRC a stage, page padding) must fit a signed 64-bit
+     * file offset and this platform's size_t.  Each product is checked
+     * before it is formed. */
+    {
+        const uint64_t limit = (uint64_t)INT64_MAX < (uint64_t)SIZE_MAX
+                                   ? (uint64_t)INT64_MAX
+                                   : (uint64_t)SIZE_MAX;
+        const uint64_t S = (uint64_t)g->stages;
+        int over;
+        nodes = (uint64_t)g->theta3.n * (uint64_t)g->dtheta3.n; /* < 2^62 */
+        over = nodes > (limit - 65536u) / 10u ||
+               S > (limit - 65536u - nodes * 8u) / (nodes * 2u + 4u);
+        total = over ? 0 : nodes * S;
+        if (over || total * 2u + nodes * 8u + S * 4u + 65536u > limit)
+            return err_set(err, JDT_E_GRID_OVERFLOW,
+                           "grid = %ld x %ld nodes x %ld stages: the policy "
+                           "file size overflows",
+                           (long)g->theta3.n, (long)g->dtheta3.n,
+                           (long)g->stages);
+    }
     if (p->criterion != JDT_CRITERION_P1 && p->criterion != JDT_CRITERION_P2)
         return err_set(err, JDT_E_CRITERION,
                        "criterion = %d: must be P1 (0) or P2 (1)", p->criterion);

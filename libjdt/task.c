@@ -187,9 +187,10 @@ int jdt_resolve(const jdt_problem *p, double t, double theta3, double dtheta3,
     if (p->elbow != 1 && p->elbow != -1)
         return err_set(err, JDT_E_ELBOW, "elbow = %d: must be +1 or -1",
                        p->elbow);
-    if (!(isfinite(p->sing_min) && p->sing_min > 0.0))
+    if (!(isfinite(p->sing_min) && p->sing_min > 0.0 && p->sing_min < 1.0))
         return err_set(err, JDT_E_THRESHOLD,
-                       "sing_min = %.17g: must be finite and > 0", p->sing_min);
+                       "sing_min = %.17g: must be finite, in (0, 1)",
+                       p->sing_min);
     if (!(isfinite(p->a1_min) && p->a1_min > 0.0))
         return err_set(err, JDT_E_THRESHOLD,
                        "a1_min = %.17g: must be finite and > 0", p->a1_min);

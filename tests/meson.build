@@ -2,10 +2,15 @@
 test_env = ['CK_DEFAULT_TIMEOUT=600']
 foreach t : [
     ['test-model', 'model'],
+    ['test-errors', 'errors'],
     ['test-dp', 'dp'],
     ['test-trace', 'trace'],
+    ['test-task', 'task'],
   ]
   exe = executable(t[0], t[0] + '.c',
     dependencies: [libjdt_dep, check_dep, m_dep])
   test(t[0], exe, suite: t[1], env: test_env, timeout: 600)
 endforeach
+
+test('test-tools', find_program('test-tools.sh'),
+  args: [jdt_solve_exe, jdt_trace_exe], suite: 'tools', timeout: 300)

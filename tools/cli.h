@@ -36,7 +36,9 @@ static inline double cli_double(const char *flag, const char *s)
     double v;
     errno = 0;
     v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
+    /* an underflow (ERANGE with a tiny result) is a valid tiny number */
+    if (end == s || *end != '\0' || !isfinite(v) ||
+        (errno == ERANGE && fabs(v) > 1.0))
         cli_usage_error("%s = \"%s\": not a finite number", flag, s);
     return v;
 }
@@ -72,7 +74,17 @@ static inline void cli_vec(const char *flag, const char *s, double *out, int n)
         }
         if (i >= n)
             cli_usage_error("%s = \"%s\": too many values", flag, s);
-        out[i++] = cli_double(flag, tok);
+        {
+            char *end;
+            errno = 0;
+            out[i] = strtod(tok, &end);
+            if (end == tok || *end != '\0' || !isfinite(out[i]) ||
+                (errno == ERANGE && fabs(out[i]) > 1.0))
+                cli_usage_error("%s = \"%s\": each value must be a finite "
+                                "number",
+                                flag, s);
+            i++;
+        }
     }
     if (i != n)
         cli_usage_error("%s = \"%s\": too few values", flag, s);

@@ -35,19 +35,33 @@ def main() -> int:
             solve = json.loads(run([f"{a.bin}/jdt-solve", "--preset", "paper", "--criterion",
                                     a.criterion, "--interp", mode, "--theta3-n", str(nth),
                                     "--dtheta3-n", str(nw), "-q", "-o", str(pol)]))
-            summ = json.loads(run([f"{a.bin}/jdt-trace", "--summary", str(pol)]))
+            tr = subprocess.run([f"{a.bin}/jdt-trace", "--summary", str(pol)],
+                                capture_output=True, text=True)
             pol.unlink()
             row = {"theta3_n": nth, "dtheta3_n": nw, "interp": mode,
-                   "dp_cost": summ["dp_cost"], "traced_cost": summ["traced_cost"],
-                   "peak_P1": summ["peak_P1"], "seconds": solve["seconds"]}
+                   "dp_cost": solve["cost0"], "seconds": solve["seconds"]}
+            if tr.returncode == 0:
+                summ = json.loads(tr.stdout)
+                row.update(traced_cost=summ["traced_cost"], peak_P1=summ["peak_P1"])
+            else:  # the continuous motion left what the policy covers
+                row.update(traced_cost=None, trace_error=tr.stderr.strip())
             results.append(row)
             print(json.dumps(row), file=sys.stderr)
     lines = [f"Criterion {a.criterion}; 101 controls, 301 stages; cost = sum of dt * P over the stages.",
              "", "| theta3 x dtheta3 nodes | lookup | DP cost-to-go | traced cost | traced / DP | solve (s) |",
              "|---|---|---:|---:|---:|---:|"]
+    notes = []
     for r in results:
+        if r["traced_cost"] is None:
+            notes.append(f"- {r['theta3_n']} x {r['dtheta3_n']} {r['interp']}: {r['trace_error']}")
+            traced, ratio = f"fails [{len(notes)}]", "-"
+        else:
+            traced = f"{r['traced_cost']:.2f}"
+            ratio = f"{r['traced_cost'] / r['dp_cost']:.3f}"
         lines.append(f"| {r['theta3_n']} x {r['dtheta3_n']} | {r['interp']} | {r['dp_cost']:.2f} | "
-                     f"{r['traced_cost']:.2f} | {r['traced_cost'] / r['dp_cost']:.3f} | {r['seconds']:.1f} |")
+                     f"{traced} | {ratio} | {r['seconds']:.1f} |")
+    if notes:
+        lines += ["", "Traces that failed:"] + [f"{i + 1}. {n[2:]}" for i, n in enumerate(notes)]
     text = "\n".join(lines)
     print(text)
     (out / f"convergence-{a.criterion}.md").write_text(text + "\n")

@@ -72,8 +72,8 @@ static int choice(const char *flag, const char *v, const char *a,
         return 0;
     if (strcmp(v, b) == 0)
         return 1;
-    fprintf(stderr, "%s: %s = \"%s\": must be %s or %s\n", cli_prog, flag, v,
-            a, b);
+    fprintf(stderr, "%s: %s = \"%s\": must be %s or %s\nTry '%s --help'.\n",
+            cli_prog, flag, v, a, b, cli_prog);
     exit(2);
 }
 
@@ -85,7 +85,7 @@ int main(int argc, char **argv)
     progress pr;
     const char *out = NULL, *preset = "paper";
     double cost0, t0, pose[3];
-    int i, rc, quiet = 0;
+    int i, rc, quiet = 0, have_pose = 0;
 
     cli_prog = "jdt-solve";
     /* the preset first, so that other flags override it in any order */
@@ -143,13 +143,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--start")) {
             cli_vec(a, cli_value(argc, argv, &i), p.path.start, 2);
         } else if (!strcmp(a, "--start-pose")) {
+            /* applied after every flag, with the final link lengths */
             cli_vec(a, cli_value(argc, argv, &i), pose, 3);
-            pose[0] *= 3.14159265358979323846 / 180.0;
-            pose[1] *= 3.14159265358979323846 / 180.0;
-            pose[2] *= 3.14159265358979323846 / 180.0;
-            if ((rc = jdt_fk(&p.robot, pose, p.path.start, &e)))
-                return cli_fail(rc, &e);
-            p.start_theta3 = pose[2];
+            have_pose = 1;
         } else if (!strcmp(a, "--end")) {
             cli_vec(a, cli_value(argc, argv, &i), p.path.end, 2);
         } else if (!strcmp(a, "--start-theta3")) {
@@ -174,6 +170,14 @@ int main(int argc, char **argv)
     }
     if (!out)
         cli_usage_error("missing -o FILE%s%s", "", "");
+    if (have_pose) {
+        int q;
+        for (q = 0; q < 3; q++)
+            pose[q] *= 3.14159265358979323846 / 180.0;
+        if ((rc = jdt_fk(&p.robot, pose, p.path.start, &e)))
+            return cli_fail(rc, &e);
+        p.start_theta3 = pose[2];
+    }
     pr.on = !quiet && isatty(STDERR_FILENO);
     pr.nodes = (long)p.grid.theta3.n * (long)p.grid.dtheta3.n;
     pr.t0 = t0 = now();

@@ -1,0 +1,286 @@
+#!/bin/bash
+# test-tools.sh - command-line tests of jdt-solve and jdt-trace.
+#
+# Usage: test-tools.sh JDT_SOLVE JDT_TRACE
+#
+# Usage errors must exit 2 and name the flag and its value; library errors
+# must exit 1 and name the offending field; the happy path is a small solve
+# whose trace is checked for shape (CSV header, row and field counts, valid
+# JSON).  Everything runs in a fresh temporary directory.
+set -u
+
+if [ $# -ne 2 ]; then
+    echo "usage: $0 JDT_SOLVE JDT_TRACE" >&2
+    exit 2
+fi
+abspath() { case $1 in /*) printf '%s\n' "$1" ;; *) printf '%s/%s\n' "$PWD" "$1" ;; esac; }
+SOLVE=$(abspath "$1")
+TRACE=$(abspath "$2")
+for t in "$SOLVE" "$TRACE"; do
+    if [ ! -x "$t" ]; then
+        echo "not an executable: $t" >&2
+        exit 2
+    fi
+done
+
+W=$(mktemp -d -t jdt-test-tools.XXXXXX) || exit 2
+trap 'rm -rf "$W"' EXIT
+cd "$W" || exit 2
+
+PASS=0
+FAIL=0
+ok() { PASS=$((PASS + 1)); echo "ok   - $1"; }
+bad() { FAIL=$((FAIL + 1)); echo "FAIL - $1"; shift; for l in "$@"; do echo "       $l"; done; }
+
+HAVE_PY=0
+if command -v python3 >/dev/null 2>&1; then HAVE_PY=1; fi
+
+SMALL=(--theta3-n 41 --dtheta3-n 21 --tau3-n 21 --stages 11)
+
+# expect NAME RC NEEDLE... -- COMMAND...
+# Runs COMMAND; it must exit RC, print every NEEDLE on stderr, and (for a
+# failure) print nothing on stdout.
+expect() {
+    local name=$1 want=$2 rc needles=() n missing=""
+    shift 2
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do needles+=("$1"); shift; done
+    shift
+    "$@" >out.txt 2>err.txt
+    rc=$?
+    for n in ${needles[@]+"${needles[@]}"}; do
+        grep -qF -- "$n" err.txt || missing="$missing [$n]"
+    done
+    if [ "$rc" -ne "$want" ]; then
+        bad "$name" "exit $rc, expected $want" "stderr: $(head -c 400 err.txt)"
+    elif [ -n "$missing" ]; then
+        bad "$name" "stderr lacks$missing" "stderr: $(head -c 400 err.txt)"
+    elif [ "$want" -ne 0 ] && [ -s out.txt ]; then
+        bad "$name" "a failure printed on stdout: $(head -c 200 out.txt)"
+    else
+        ok "$name"
+    fi
+}
+
+# ---------------------------------------------------------------- jdt-solve
+# usage errors: exit 2, the message names the flag and the value
+expect "solve --theta3-n abc" 2 "--theta3-n" '"abc"' -- \
+    "$SOLVE" --theta3-n abc -o u.jdtp
+expect "solve --stages 99999999999" 2 "--stages" "99999999999" -- \
+    "$SOLVE" --stages 99999999999 -o u.jdtp
+expect "solve --criterion P3" 2 "--criterion" "P3" -- \
+    "$SOLVE" --criterion P3 -o u.jdtp
+expect "solve --interp cubic" 2 "--interp" "cubic" -- \
+    "$SOLVE" --interp cubic -o u.jdtp
+expect "solve --profile linear" 2 "--profile" "linear" -- \
+    "$SOLVE" --profile linear -o u.jdtp
+expect "solve --lengths 1,2" 2 "--lengths" "1,2" -- \
+    "$SOLVE" --lengths 1,2 -o u.jdtp
+expect "solve --lengths 1,2,3,4" 2 "--lengths" "1,2,3,4" -- \
+    "$SOLVE" --lengths 1,2,3,4 -o u.jdtp
+expect "solve --masses 1,x,3" 2 "--masses" "\"1,x,3\"" -- \
+    "$SOLVE" --masses 1,x,3 -o u.jdtp
+expect "solve --duration nan" 2 "--duration" "nan" -- \
+    "$SOLVE" --duration nan -o u.jdtp
+expect "solve --theta3-min 1e999" 2 "--theta3-min" "1e999" -- \
+    "$SOLVE" --theta3-min 1e999 -o u.jdtp
+expect "solve unknown option" 2 "--no-such-option" -- \
+    "$SOLVE" --no-such-option -o u.jdtp
+expect "solve missing -o" 2 "-o" -- "$SOLVE" "${SMALL[@]}"
+expect "solve -o without a value" 2 "-o" -- "$SOLVE" -o
+expect "solve --preset nope" 2 "--preset" "nope" -- \
+    "$SOLVE" --preset nope -o u.jdtp
+if [ -e u.jdtp ]; then bad "solve usage errors write no file" "u.jdtp exists"; else ok "solve usage errors write no file"; fi
+
+# library errors: exit 1, the message names the field (and the value)
+expect "solve --masses 1,-2,3" 1 "robot.mass[1]" "-2" "JDT_E_MASS" -- \
+    "$SOLVE" --masses 1,-2,3 -o l.jdtp
+expect "solve --lengths 1,0,1" 1 "robot.length[1]" "JDT_E_LENGTH" -- \
+    "$SOLVE" --lengths 1,0,1 -o l.jdtp
+expect "solve --theta3-min 1 --theta3-max 0" 1 "grid.theta3" "[1, 0]" "JDT_E_BOUNDS" -- \
+    "$SOLVE" --theta3-min 1 --theta3-max 0 -o l.jdtp
+expect "solve --dtheta3-n 1" 1 "grid.dtheta3.n" "JDT_E_GRID_SIZE" -- \
+    "$SOLVE" --dtheta3-n 1 -o l.jdtp
+expect "solve --tau3-n 32768" 1 "grid.tau3.n" "32768" "JDT_E_CONTROL_COUNT" -- \
+    "$SOLVE" --tau3-n 32768 -o l.jdtp
+expect "solve --duration 0" 1 "path.duration" "JDT_E_DURATION" -- \
+    "$SOLVE" --duration 0 -o l.jdtp
+expect "solve --elbow 3" 1 "elbow" "3" "JDT_E_ELBOW" -- \
+    "$SOLVE" --elbow 3 -o l.jdtp
+expect "solve --sing-min 1.5" 1 "sing_min" "1.5" "JDT_E_THRESHOLD" -- \
+    "$SOLVE" --sing-min 1.5 -o l.jdtp
+expect "solve --end 3,0" 1 "path" "JDT_E_UNREACHABLE" -- \
+    "$SOLVE" --end 3,0 -o l.jdtp
+expect "solve --start-theta3 2" 1 "start" "2" "JDT_E_START_OUTSIDE" -- \
+    "$SOLVE" --start-theta3 2 -o l.jdtp
+expect "solve --threads -1" 1 "threads" "-1" "JDT_E_THREADS" -- \
+    "$SOLVE" "${SMALL[@]}" --threads -1 -q -o l.jdtp
+expect "solve unwritable -o" 1 "no-such-dir/x.jdtp" "JDT_E_CREATE" -- \
+    "$SOLVE" "${SMALL[@]}" -q -o "$W/no-such-dir/x.jdtp"
+mkdir adir
+expect "solve -o an existing directory" 1 "adir" "JDT_E_CREATE" -- \
+    "$SOLVE" "${SMALL[@]}" -q -o adir
+expect "solve without a solution" 1 "JDT_E_NO_SOLUTION" -- \
+    "$SOLVE" --theta3-n 21 --dtheta3-n 11 --tau3-n 2 --tau3-min -0.01 \
+    --tau3-max 0.01 --stages 6 -q -o l.jdtp
+left=$(ls -A | grep -v -e '^adir$' -e '^out.txt$' -e '^err.txt$')
+if [ -n "$left" ] || [ -n "$(ls -A adir)" ]; then
+    bad "failed solves leave no file" "left: $left $(ls -A adir)"
+else
+    ok "failed solves leave no file"
+fi
+rmdir adir
+
+# happy path
+expect "solve small" 0 -- "$SOLVE" "${SMALL[@]}" -q -o f.jdtp
+if [ "$(wc -l <out.txt)" -eq 1 ] && grep -q '^{.*}$' out.txt; then
+    ok "solve prints one JSON line"
+else
+    bad "solve prints one JSON line" "stdout: $(head -c 400 out.txt)"
+fi
+if [ "$HAVE_PY" = 1 ]; then
+    size=$(wc -c <f.jdtp | tr -d ' ')
+    if python3 -c '
+import json, sys
+d = json.load(open("out.txt"))
+assert set(d) == {"policy", "cost0", "seconds", "bytes"}, d
+assert d["policy"] == "f.jdtp", d
+assert isinstance(d["cost0"], (int, float)) and d["cost0"] > 0, d
+assert d["bytes"] == int(sys.argv[1]), d
+' "$size" 2>err.txt; then
+        ok "solve JSON line has policy, cost0, seconds, bytes"
+    else
+        bad "solve JSON line has policy, cost0, seconds, bytes" "$(cat err.txt)"
+    fi
+else
+    echo "skip - solve JSON line (no python3)"
+fi
+
+# ---------------------------------------------------------------- jdt-trace
+HEADER='t,theta1,theta2,theta3,dtheta1,dtheta2,dtheta3,ddtheta1,ddtheta2,ddtheta3,tau1,tau2,tau3,tau_d1,tau_d2,tau_d3,P1,P2,x,y'
+expect "trace CSV" 0 -- "$TRACE" f.jdtp
+cp out.txt trace.csv
+if [ "$(head -n 1 trace.csv)" = "$HEADER" ]; then
+    ok "trace CSV header"
+else
+    bad "trace CSV header" "got: $(head -n 1 trace.csv)"
+fi
+rows=$(($(wc -l <trace.csv) - 1))
+if [ "$rows" -eq 11 ]; then ok "trace CSV has 11 rows"; else bad "trace CSV has 11 rows" "got $rows"; fi
+badrows=$(tail -n +2 trace.csv | awk -F, '
+    { if (NF != 20) { print NR ": " NF " fields"; next }
+      for (i = 1; i <= NF; i++)
+          if ($i !~ /^-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/) { print NR ": field " i " = " $i; next } }')
+if [ -z "$badrows" ]; then
+    ok "trace CSV rows are 20 numbers"
+else
+    bad "trace CSV rows are 20 numbers" "$badrows"
+fi
+
+expect "trace --format json" 0 -- "$TRACE" --format json f.jdtp
+if [ "$HAVE_PY" = 1 ]; then
+    if python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert isinstance(d, list) and len(d) == 11, len(d)
+for r in d:
+    assert len(r) == 20 and all(isinstance(v, (int, float)) for v in r.values()), r
+assert list(d[0]) == sys.argv[1].split(","), list(d[0])
+' "$HEADER" <out.txt 2>err.txt; then
+        ok "trace JSON is valid (11 objects of 20 numbers)"
+    else
+        bad "trace JSON is valid (11 objects of 20 numbers)" "$(cat err.txt)"
+    fi
+else
+    echo "skip - trace JSON validity (no python3)"
+fi
+
+expect "trace --summary" 0 -- "$TRACE" --summary f.jdtp
+if [ "$HAVE_PY" = 1 ]; then
+    if python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+need = ["criterion", "grid", "dp_cost", "int_P1", "int_P2", "peak_P1",
+        "peak_P2", "max_abs_dtheta"]
+miss = [k for k in need if k not in d]
+assert not miss, miss
+assert d["criterion"] == "P1", d["criterion"]
+assert d["grid"]["stages"] == 11 and d["grid"]["theta3"]["n"] == 41, d["grid"]
+assert len(d["max_abs_dtheta"]) == 3
+' <out.txt 2>err.txt; then
+        ok "trace summary is valid JSON with the expected keys"
+    else
+        bad "trace summary is valid JSON with the expected keys" "$(cat err.txt)"
+    fi
+else
+    echo "skip - trace summary validity (no python3)"
+fi
+
+expect "trace --verify on a good file" 0 -- "$TRACE" --verify --summary f.jdtp
+
+# usage errors: exit 2, naming the flag and the value
+expect "trace --format xml" 2 "--format" "xml" -- "$TRACE" --format xml f.jdtp
+expect "trace --theta3 abc" 2 "--theta3" "abc" -- "$TRACE" --theta3 abc f.jdtp
+expect "trace --dtheta3 inf" 2 "--dtheta3" "inf" -- "$TRACE" --dtheta3 inf f.jdtp
+expect "trace --theta3 without a value" 2 "--theta3" -- "$TRACE" f.jdtp --theta3
+expect "trace unknown option" 2 "--no-such-option" -- "$TRACE" --no-such-option f.jdtp
+expect "trace missing FILE" 2 "FILE" -- "$TRACE"
+expect "trace two FILEs" 2 "g.jdtp" -- "$TRACE" f.jdtp g.jdtp
+
+# library errors: exit 1
+expect "trace a missing file" 1 "missing.jdtp" "JDT_E_OPEN" -- "$TRACE" missing.jdtp
+printf 'this is a text file, not a policy\n' >text.txt
+expect "trace a text file" 1 "text.txt" "JDT_E_NOT_POLICY" -- "$TRACE" text.txt
+: >empty.jdtp
+expect "trace an empty file" 1 "JDT_E_NOT_POLICY" -- "$TRACE" empty.jdtp
+expect "trace from outside the grid" 1 "theta3" "5" "JDT_E_START_OUTSIDE" -- \
+    "$TRACE" --theta3 5 f.jdtp
+expect "trace from an infeasible start" 1 "theta3 = 1.5" "JDT_E_START_INFEASIBLE" -- \
+    "$TRACE" --theta3 1.5 f.jdtp
+
+# a flipped payload byte: opens (trace without --verify works), --verify fails
+cp f.jdtp flip.jdtp
+off=4099
+orig=$(od -An -tu1 -j "$off" -N 1 flip.jdtp | tr -d ' ')
+new=$(((orig + 1) % 256))
+# shellcheck disable=SC2059
+printf "\\$(printf '%03o' "$new")" | dd of=flip.jdtp bs=1 seek="$off" conv=notrunc 2>/dev/null
+if cmp -s f.jdtp flip.jdtp; then
+    bad "payload byte flipped" "the file did not change"
+else
+    ok "payload byte flipped"
+fi
+expect "trace --verify on a flipped payload" 1 "stage 0" "JDT_E_SLAB_CRC" -- \
+    "$TRACE" --verify flip.jdtp
+expect "trace --verify --summary on a flipped payload" 1 "JDT_E_SLAB_CRC" -- \
+    "$TRACE" --verify --summary flip.jdtp
+
+# a header byte flipped: refused at open
+cp f.jdtp hdr.jdtp
+printf '\377' | dd of=hdr.jdtp bs=1 seek=4092 conv=notrunc 2>/dev/null
+expect "trace a file with a bad header CRC" 1 "JDT_E_HEADER_CRC" -- "$TRACE" hdr.jdtp
+# truncated
+head -c 5000 f.jdtp >short.jdtp
+expect "trace a truncated file" 1 "JDT_E_FILE_SIZE" -- "$TRACE" short.jdtp
+
+# --start-pose sets the tip start by FK of the robot being solved, whatever
+# the order of --start-pose and --lengths (the preset is read first "so that
+# other flags override it in any order")
+"$SOLVE" "${SMALL[@]}" -q --start-pose 0,30,30 --lengths 0.95,0.8,0.5 -o pose1.jdtp >/dev/null 2>err.txt
+rc1=$?
+"$SOLVE" "${SMALL[@]}" -q --lengths 0.95,0.8,0.5 --start-pose 0,30,30 -o pose2.jdtp >/dev/null 2>>err.txt
+rc2=$?
+if [ "$rc1" -ne 0 ] || [ "$rc2" -ne 0 ]; then
+    bad "--start-pose with --lengths solves in either order" "exit $rc1, $rc2" "$(head -c 400 err.txt)"
+else
+    tip1=$("$TRACE" pose1.jdtp | sed -n 2p | cut -d, -f19,20)
+    tip2=$("$TRACE" pose2.jdtp | sed -n 2p | cut -d, -f19,20)
+    if [ "$tip1" = "$tip2" ]; then
+        ok "--start-pose before/after --lengths gives the same start tip"
+    else
+        bad "--start-pose before/after --lengths gives the same start tip" \
+            "--start-pose first: $tip1" "--lengths first:    $tip2"
+    fi
+fi
+
+echo "$PASS passed, $FAIL failed"
+[ "$FAIL" -eq 0 ]
