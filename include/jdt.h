@@ -10,13 +10,13 @@
  *  - SI units, radians. Joint angles are relative (theta2 is measured from
  *    link 1, theta3 from link 2). The arm moves in a horizontal plane.
  *  - Every function returns 0 (JDT_OK) or a negative jdt_status.  Each takes an
- *    optional `jdt_error *err` (may be NULL) that receives the code and a
- *    message naming the offending field and value.  There is no global error
+ *    optional `jdt_error *err` (may be NULL) that, on failure, receives the
+ *    code and a message naming the offending field and value.  There is no global error
  *    state; every function is thread-safe on distinct outputs, and a
  *    jdt_policy may be read from many threads at once.
  *  - Arrays of 3-vectors are row-major: element i of joint j is a[3*i + j].
  *
- * The C99 header is the whole contract: tools/ and bindings/python/ use
+ * The C99 header is the whole contract: the tools and language bindings use
  * nothing else.
  */
 #ifndef JDT_H
@@ -372,9 +372,13 @@ typedef struct jdt_trace_summary {
  * minimum at the continuous state, so the motion ends in the terminal set
  * |dtheta3| <= terminal_tol (the stored control is the fallback when no
  * control reaches it).  rows must hold `stages` rows; summary may be NULL.
+ * Peaks and maxima in the summary cover all rows; the integrals cover the
+ * N-1 stage intervals.
  * Errors: JDT_E_NULL, JDT_E_ARGUMENT, JDT_E_START_OUTSIDE,
- * JDT_E_START_INFEASIBLE, JDT_E_INFEASIBLE (the motion reached a state where
- * the policy has no control; the message names the stage). */
+ * JDT_E_START_INFEASIBLE, JDT_E_NO_SOLUTION (the start's cost-to-go is
+ * +inf), JDT_E_INFEASIBLE (the motion reached a state where the policy has
+ * no valid control, left the grid, or ended outside the terminal set; the
+ * message names the stage and the state). */
 JDT_EXPORT int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                          jdt_trace_row *rows, size_t nrows,
                          jdt_trace_summary *summary, jdt_error *err);

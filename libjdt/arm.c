@@ -131,6 +131,12 @@ int jdt_dynamics(const jdt_robot *r, size_t n, const double *q,
     for (i = 0; i < n; i++) {
         double t[3], d[3];
         dyn_row(&k, q + 3 * i, qd + 3 * i, qdd + 3 * i, t, d);
+        if (!(isfinite(t[0]) && isfinite(t[1]) && isfinite(t[2])))
+            return err_set(err, JDT_E_ARGUMENT,
+                           "row %zu: tau overflows (qd = (%.3g, %.3g, %.3g), "
+                           "qdd = (%.3g, %.3g, %.3g))",
+                           i, qd[3 * i], qd[3 * i + 1], qd[3 * i + 2],
+                           qdd[3 * i], qdd[3 * i + 1], qdd[3 * i + 2]);
         if (tau) {
             tau[3 * i] = t[0];
             tau[3 * i + 1] = t[1];

@@ -3,7 +3,8 @@
  *
  * Invariants (the exhaustive-search test relies on every one of them):
  *  - t_k = duration * k / (N - 1), dt = duration / (N - 1); node i of an
- *    axis is min + i * step; control c is tau3.min + c * tau3.step.
+ *    axis is min + i * step (exactly max for the last node); control c is
+ *    tau3.min + c * tau3.step.
  *  - From a feasible node at stage k < N-1 with control u:
  *      alpha = (u - a0) * (1 / a1)
  *      theta' = theta + w dt + alpha * (0.5 dt^2),  w' = w + alpha dt
@@ -66,7 +67,7 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
     const jdt_problem *p = c->p;
     const int32_t N = p->grid.stages;
     const double t = p->path.duration * (double)k / (double)(N - 1);
-    const double th = c->ath->min + (double)i * c->hth;
+    const double th = axis_node(c->ath, c->hth, i);
     const double dt = c->dt, half_dt2 = 0.5 * dt * dt;
     const double thmin = c->ath->min, thmax = c->ath->max;
     const double wmin = c->aw->min, wmax = c->aw->max;
@@ -82,7 +83,7 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         return 0;
     }
     for (j = 0; j < c->nw; j++) {
-        const double w = c->aw->min + (double)j * c->hw;
+        const double w = axis_node(c->aw, c->hw, j);
         task_state s;
         double q[3], best = INFINITY, inv_a1;
         int32_t arg = -1;
@@ -111,7 +112,7 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
                 arg = u;
             }
         }
-        V[j] = last ? 0.0 : best;
+        V[j] = last ? (fabs(w) <= c->tol ? 0.0 : INFINITY) : best;
         ctrl[j] = (int16_t)arg;
     }
     return 1;
@@ -232,10 +233,10 @@ int jdt_solve(const jdt_problem *p, const char *path,
                          p->start_theta3, p->start_dtheta3, c.tol);
             goto out;
         }
-        if (cost0)
-            *cost0 = v0;
         rc = pf_commit(w, Vnext, v0, err);
         w = NULL;
+        if (rc == JDT_OK && cost0)
+            *cost0 = v0;
     }
 out:
     if (w)

@@ -14,6 +14,13 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Results are defined by the C expressions as written: no fused
+ * multiply-add, on any compiler or CPU (the build also passes
+ * -ffp-contract=off where supported). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 /* ---- errors (status.c) ---- */
 int err_set(jdt_error *err, int code, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -165,6 +172,13 @@ struct jdt_policy {
 static inline double axis_step(const jdt_axis *a)
 {
     return (a->max - a->min) / (double)(a->n - 1);
+}
+
+/* Node i of an axis: min + i * step, and exactly max for the last node
+ * (min + (n-1) step may round past max). */
+static inline double axis_node(const jdt_axis *a, double h, int32_t i)
+{
+    return i == a->n - 1 ? a->max : a->min + (double)i * h;
 }
 
 /* Nearest node index of x in [min, max] (caller guarantees the range, so

@@ -11,7 +11,7 @@ jdt_sources = files(
   'trace.c',
 )
 
-jdt_c_args = ['-DJDT_BUILDING']
+jdt_c_args = ['-DJDT_BUILDING'] + cc.get_supported_arguments('-ffp-contract=off')
 if omp_dep.found()
   jdt_c_args += '-DJDT_HAVE_OPENMP'
 endif

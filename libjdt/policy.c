@@ -244,10 +244,15 @@ static int header_decode(hdr_buf *h, uint64_t file_len, pf_meta *m,
         payload_bytes != m->L.payload_bytes || cost0_off != m->L.cost0_off ||
         crc_off != m->L.crc_off || file_size != m->L.file_size)
         return err_set(err, JDT_E_HEADER_FIELD,
-                       "section offsets disagree with the dimensions %ld x %ld "
-                       "x %ld stages",
-                       (long)p->grid.theta3.n, (long)p->grid.dtheta3.n,
-                       (long)p->grid.stages);
+                       "section offsets (payload %llu + %llu, cost %llu, crc "
+                       "%llu, size %llu) disagree with the dimensions %ld x "
+                       "%ld x %ld stages",
+                       (unsigned long long)payload_off,
+                       (unsigned long long)payload_bytes,
+                       (unsigned long long)cost0_off,
+                       (unsigned long long)crc_off,
+                       (unsigned long long)file_size, (long)p->grid.theta3.n,
+                       (long)p->grid.dtheta3.n, (long)p->grid.stages);
     if (file_len != file_size)
         return err_set(err, JDT_E_FILE_SIZE,
                        "file is %llu bytes; its header says %llu",
@@ -273,10 +278,40 @@ struct pf_writer {
     long page;
 };
 
+/* Thread-safe text of an errno value (POSIX strerror_r). */
+static const char *errno_text(int e, char *buf, size_t n)
+{
+    if (strerror_r(e, buf, n) != 0)
+        snprintf(buf, n, "errno %d", e);
+    return buf;
+}
+
 static int io_err(jdt_error *err, int code, const char *what, const char *path,
                   int e)
 {
-    return err_set(err, code, "%s \"%s\": %s", what, path, strerror(e));
+    char b[128];
+    return err_set(err, code, "%s \"%s\": %s", what, path,
+                   errno_text(e, b, sizeof b));
+}
+
+/* Reserve [0, size) by writing zeros, where posix_fallocate is not
+ * supported: a sparse file would turn a full disk into SIGBUS later. */
+static int zero_fill(int fd, uint64_t size)
+{
+    static const unsigned char zeros[65536];
+    uint64_t off = 0;
+    while (off < size) {
+        const size_t n = size - off < sizeof zeros ? (size_t)(size - off)
+                                                   : sizeof zeros;
+        const ssize_t k = pwrite(fd, zeros, n, (off_t)off);
+        if (k < 0) {
+            if (errno == EINTR)
+                continue;
+            return errno;
+        }
+        off += (uint64_t)k;
+    }
+    return 0;
 }
 
 static int write_all(int fd, const void *buf, size_t n, uint64_t off,
@@ -357,20 +392,21 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
         pf_abort(w);
         return rc;
     }
-    (void)fchmod(w->fd, 0644);
+    (void)fcntl(w->fd, F_SETFD, FD_CLOEXEC);
     w->m.p = *p;
     layout_of(&p->grid, &w->m.L);
     w->m.completed = 0;
     w->m.cost_start = NAN;
     /* reserve the whole file now: a full disk fails here, not at the end */
     rc = posix_fallocate(w->fd, 0, (off_t)w->m.L.file_size);
-    if (rc == EINVAL || rc == EOPNOTSUPP) {
-        rc = ftruncate(w->fd, (off_t)w->m.L.file_size) ? errno : 0;
-    }
+    if (rc == EINVAL || rc == EOPNOTSUPP)
+        rc = zero_fill(w->fd, w->m.L.file_size);
     if (rc) {
+        char b[128];
         rc = err_set(err, rc == ENOSPC || rc == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
                      "cannot reserve %llu bytes for \"%s\": %s",
-                     (unsigned long long)w->m.L.file_size, path, strerror(rc));
+                     (unsigned long long)w->m.L.file_size, path,
+                     errno_text(rc, b, sizeof b));
         pf_abort(w);
         return rc;
     }
@@ -416,7 +452,7 @@ int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err)
 
 static int sync_dir(const char *dir, jdt_error *err)
 {
-    int fd = open(dir, O_RDONLY);
+    int fd = open(dir, O_RDONLY | O_CLOEXEC);
     if (fd < 0)
         return io_err(err, JDT_E_IO, "cannot open directory", dir, errno);
     if (fsync(fd) && errno != EINVAL) {
@@ -507,7 +543,7 @@ int jdt_policy_open(const char *path, jdt_policy **out, jdt_error *err)
     *out = NULL;
     if (!path)
         return err_set(err, JDT_E_NULL, "path is NULL");
-    fd = open(path, O_RDONLY);
+    fd = open(path, O_RDONLY | O_CLOEXEC);
     if (fd < 0)
         return io_err(err, JDT_E_OPEN, "cannot open policy file", path, errno);
     if (fstat(fd, &st)) {
@@ -587,11 +623,16 @@ int jdt_policy_verify(const jdt_policy *pol, jdt_error *err)
         return err_set(err, JDT_E_NULL, "policy is NULL");
     stages = (size_t)pol->problem.grid.stages;
     if (crc32c(0, pol->slab_crc, stages * 4u) != pol->crc_table_crc)
-        return err_set(err, JDT_E_SLAB_CRC, "the stage checksum table is "
-                                            "corrupt");
+        return err_set(err, JDT_E_SLAB_CRC,
+                       "stage checksum table: checksum 0x%08lx, stored 0x%08lx",
+                       (unsigned long)crc32c(0, pol->slab_crc, stages * 4u),
+                       (unsigned long)pol->crc_table_crc);
     if (crc32c(0, pol->cost0, pol->slab_elems * 8u) != pol->cost0_crc)
         return err_set(err, JDT_E_SLAB_CRC,
-                       "the stage-0 cost-to-go table fails its checksum");
+                       "stage-0 cost table: checksum 0x%08lx, stored 0x%08lx",
+                       (unsigned long)crc32c(0, pol->cost0,
+                                             pol->slab_elems * 8u),
+                       (unsigned long)pol->cost0_crc);
     for (k = 0; k < pol->problem.grid.stages; k++) {
         const uint32_t c =
             crc32c(0, pol->controls + (size_t)k * pol->slab_elems,

@@ -170,14 +170,18 @@ int jdt_problem_validate(const jdt_problem *p, jdt_error *err)
             inner = l[2] - l[0] - l[1];
         if (rmax > reach)
             return err_set(err, JDT_E_UNREACHABLE,
-                           "path reaches %.17g m from the base; the arm reaches "
-                           "%.17g m",
-                           rmax, reach);
+                           "path.start/path.end = (%.17g, %.17g)/(%.17g, "
+                           "%.17g) reach %.17g m from the base; the arm "
+                           "reaches %.17g m",
+                           p->path.start[0], p->path.start[1], p->path.end[0],
+                           p->path.end[1], rmax, reach);
         if (inner > 0.0 && rmin < inner)
             return err_set(err, JDT_E_UNREACHABLE,
-                           "path passes %.17g m from the base; the arm cannot "
-                           "come closer than %.17g m",
-                           rmin, inner);
+                           "path from (%.17g, %.17g) to (%.17g, %.17g) passes "
+                           "%.17g m from the base; the arm cannot come closer "
+                           "than %.17g m",
+                           p->path.start[0], p->path.start[1], p->path.end[0],
+                           p->path.end[1], rmin, inner);
     }
     if (!isfinite(p->start_theta3) || !isfinite(p->start_dtheta3) ||
         p->start_theta3 < g->theta3.min || p->start_theta3 > g->theta3.max ||

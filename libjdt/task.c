@@ -199,6 +199,10 @@ int jdt_resolve(const jdt_problem *p, double t, double theta3, double dtheta3,
                        "t = %.17g, theta3 = %.17g, dtheta3 = %.17g: must be "
                        "finite",
                        t, theta3, dtheta3);
+    for (i = 0; i < 3; i++) /* NaN until computed */
+        out->theta[i] = out->dtheta[i] = out->ddtheta0[i] = out->ddtheta1[i] =
+            out->tau0[i] = out->tau1[i] = out->tau_d0[i] = out->tau_d1[i] = NAN;
+    out->a0 = out->a1 = out->sin_psi = out->tip[0] = out->tip[1] = NAN;
     task_ctx_init(&c, p);
     task_row_eval(&c, t, theta3, &r);
     {
@@ -237,6 +241,14 @@ int jdt_resolve(const jdt_problem *p, double t, double theta3, double dtheta3,
                   c.arm.l[2] * cos(r.phi[2]);
     out->tip[1] = c.arm.l[0] * sin(r.phi[0]) + c.arm.l[1] * sin(r.phi[1]) +
                   c.arm.l[2] * sin(r.phi[2]);
+    for (i = 0; i < 3; i++) {
+        if (!isfinite(out->dtheta[i]) || !isfinite(out->tau0[i]) ||
+            !isfinite(out->tau1[i]) || !isfinite(out->ddtheta0[i]))
+            return err_set(err, JDT_E_ARGUMENT,
+                           "t = %.17g, theta3 = %.17g, dtheta3 = %.17g: the "
+                           "result overflows (joint %d is not finite)",
+                           t, theta3, dtheta3, i + 1);
+    }
     if (!r.feasible) {
         if (fabs(r.sin_psi) < p->sing_min)
             return err_set(err, JDT_E_INFEASIBLE,

@@ -20,14 +20,6 @@ static int policy_tau3(const jdt_policy *pol, int32_t k, double th, double w,
     const size_t nw = (size_t)g->dtheta3.n;
     const int16_t *slab = pol->controls + (size_t)k * pol->slab_elems;
     int32_t i, j;
-    if (th < g->theta3.min)
-        th = g->theta3.min;
-    if (th > g->theta3.max)
-        th = g->theta3.max;
-    if (w < g->dtheta3.min)
-        w = g->dtheta3.min;
-    if (w > g->dtheta3.max)
-        w = g->dtheta3.max;
     if (pol->problem.interp == JDT_INTERP_BILINEAR) {
         double fx, fy, wt[4], acc = 0.0;
         int16_t c[4];
@@ -44,7 +36,7 @@ static int policy_tau3(const jdt_policy *pol, int32_t k, double th, double w,
         wt[3] = fx * fy;
         for (q = 0; q < 4; q++) {
             if (wt[q] > 0.0) {
-                if (c[q] < 0)
+                if (c[q] < 0 || c[q] >= g->tau3.n)
                     ok = 0;
                 else
                     acc += wt[q] * (g->tau3.min + (double)c[q] * hu);
@@ -59,7 +51,7 @@ static int policy_tau3(const jdt_policy *pol, int32_t k, double th, double w,
     j = axis_nearest(&g->dtheta3, hw, w);
     {
         const int16_t c = slab[(size_t)i * nw + (size_t)j];
-        if (c < 0)
+        if (c < 0 || c >= g->tau3.n)
             return 0;
         *tau3 = g->tau3.min + (double)c * hu;
     }
@@ -76,7 +68,7 @@ static int feas_direct(const void *ud, int32_t i)
 {
     const final_feas *f = (const final_feas *)ud;
     task_row r;
-    return task_row_eval(f->task, f->t, f->p->grid.theta3.min + (double)i * f->hth,
+    return task_row_eval(f->task, f->t, axis_node(&f->p->grid.theta3, f->hth, i),
                          &r);
 }
 
@@ -141,6 +133,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                        (long)N);
     if ((rc = jdt_policy_cost0(pol, theta3, dtheta3, &s.dp_cost, err)))
         return rc;
+
     task_ctx_init(&c, p);
     dt = p->path.duration / (double)(N - 1);
     s.traced_cost = s.int_P1 = s.int_P2 = 0.0;
@@ -161,6 +154,11 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                            !r.ik ? "no inverse kinematics"
                            : fabs(r.sin_psi) < p->sing_min ? "near-singular"
                                                            : "|a1| < a1_min");
+        if (k == 0 && !(s.dp_cost < INFINITY))
+            return err_set(err, JDT_E_NO_SOLUTION,
+                           "no admissible motion from (theta3, dtheta3) = "
+                           "(%.17g, %.17g): its cost-to-go is +inf",
+                           theta3, dtheta3);
         task_state_eval(&c, &r, w, &st);
         if (!(k == N - 2 && final_tau3(&c, p, &r, &st, th, w, &tau3)) &&
             !policy_tau3(pol, k, th, w, &tau3))
@@ -196,8 +194,21 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
             s.int_P1 += dt * R->P1;
             s.int_P2 += dt * R->P2;
             step_state(th, w, alpha, dt, 0.5 * dt * dt, &th, &w);
+            if (!(th >= p->grid.theta3.min && th <= p->grid.theta3.max &&
+                  w >= p->grid.dtheta3.min && w <= p->grid.dtheta3.max))
+                return err_set(err, JDT_E_INFEASIBLE,
+                               "stage %ld (t = %.17g s): the motion left the "
+                               "grid at (theta3, dtheta3) = (%.17g, %.17g)",
+                               (long)(k + 1), p->path.duration * (double)(k + 1) /
+                                                  (double)(N - 1),
+                               th, w);
         }
     }
+    if (!(fabs(w) <= problem_terminal_tol(p)))
+        return err_set(err, JDT_E_INFEASIBLE,
+                       "the motion ends with dtheta3 = %.17g, outside the "
+                       "terminal set |dtheta3| <= %.17g",
+                       w, problem_terminal_tol(p));
     s.traced_cost = p->criterion == JDT_CRITERION_P1 ? s.int_P1 : s.int_P2;
     if (summary)
         *summary = s;

@@ -38,7 +38,11 @@ typedef struct oracle {
     long evals;
 } oracle;
 
-static double node(const jdt_axis *a, double h, int i) { return a->min + i * h; }
+/* node i: min + i h, exactly max for the last one (dp.c's invariant) */
+static double node(const jdt_axis *a, double h, int i)
+{
+    return i == a->n - 1 ? a->max : a->min + i * h;
+}
 
 /* Feasibility of (t_k, theta) through the public API. */
 static int feasible(const oracle *o, int k, double th, jdt_resolved *r)
@@ -257,11 +261,7 @@ static void run_case(int interp, int criterion, int *finite_nodes,
             double best = W(&o, 0, i, j, &first), lib;
             /* the DP's cost-to-go at this node, read through the API with
              * the same lookup the oracle uses at the start state */
-            /* min + i h may pass max by an ulp: the API takes the box only */
-            ck_assert_int_eq(jdt_policy_cost0(pol, fmin(th, p.grid.theta3.max),
-                                              fmin(w, p.grid.dtheta3.max), &lib,
-                                              NULL),
-                             JDT_OK);
+            ck_assert_int_eq(jdt_policy_cost0(pol, th, w, &lib, NULL), JDT_OK);
             if (interp == JDT_INTERP_NEAREST) {
                 if (isinf(best))
                     ck_assert_msg(isinf(lib), "node (%d,%d): DP %g, search inf",

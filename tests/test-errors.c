@@ -588,8 +588,8 @@ START_TEST(validate_unreachable)
           p.robot.length[0] + p.robot.length[1] + p.robot.length[2]);
     err_reset(&e);
     rc = jdt_problem_validate(&p, &e);
-    expect_err("end beyond reach", rc, &e, JDT_E_UNREACHABLE, "path reaches 3 m",
-               reach, NULL);
+    expect_err("end beyond reach", rc, &e, JDT_E_UNREACHABLE, "path.end",
+               "(3, 0)", reach);
     /* start point beyond reach as well */
     paper(&p);
     p.path.start[0] = 0.0;
@@ -597,7 +597,7 @@ START_TEST(validate_unreachable)
     err_reset(&e);
     rc = jdt_problem_validate(&p, &e);
     expect_err("start beyond reach", rc, &e, JDT_E_UNREACHABLE,
-               "path reaches 2.5 m", reach, NULL);
+               "path.start", "(0, -2.5)", reach);
     /* l1 > l2 + l3: an inner hole of radius l1 - l2 - l3 = 1.1 (the ends
      * lie in the annulus, the middle of the line passes 0.5 m from the
      * base) */
@@ -613,7 +613,7 @@ START_TEST(validate_unreachable)
     err_reset(&e);
     rc = jdt_problem_validate(&p, &e);
     expect_err("path through the inner hole", rc, &e, JDT_E_UNREACHABLE,
-               "path passes 0.5 m", v, NULL);
+               "passes 0.5 m", v, NULL);
     /* the same with l3 the long link */
     paper(&p);
     p.robot.length[0] = 0.5;
@@ -626,7 +626,7 @@ START_TEST(validate_unreachable)
     err_reset(&e);
     rc = jdt_problem_validate(&p, &e);
     expect_err("path through the inner hole (long l3)", rc, &e,
-               JDT_E_UNREACHABLE, "path passes 0.5 m", v, NULL);
+               JDT_E_UNREACHABLE, "passes 0.5 m", v, NULL);
 }
 END_TEST
 

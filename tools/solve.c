@@ -2,9 +2,16 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+/* SIGINT/SIGTERM cancel the solve at the next stage: the library then
+ * removes its temporary file, and nothing is left at the output path. */
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_signal(int sig) { interrupted = sig; }
 
 static const char usage[] =
     "Usage: jdt-solve [OPTION]... -o FILE\n"
@@ -53,6 +60,8 @@ static double now(void)
 static int on_progress(void *ud, int32_t done, int32_t total)
 {
     progress *p = (progress *)ud;
+    if (interrupted)
+        return 1;
     if (p->on) {
         const double el = now() - p->t0;
         const double rate = el > 0 ? (double)done * (double)p->nodes / el : 0;
@@ -183,9 +192,22 @@ int main(int argc, char **argv)
     pr.t0 = t0 = now();
     o.progress = on_progress;
     o.userdata = &pr;
+    {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+    }
     if ((rc = jdt_solve(&p, out, &o, &cost0, &e))) {
         if (pr.on)
             fputc('\n', stderr);
+        if (rc == JDT_E_CANCELLED && interrupted) {
+            fprintf(stderr, "%s: interrupted by signal %d; no file written\n",
+                    cli_prog, (int)interrupted);
+            return 128 + (int)interrupted;
+        }
         return cli_fail(rc, &e);
     }
     {
@@ -197,6 +219,11 @@ int main(int argc, char **argv)
         cli_json_number(stdout, cost0);
         printf(", \"seconds\": %.3f, \"bytes\": %.0f}\n", el,
                stat(out, &st) ? -1.0 : (double)st.st_size);
+    }
+    if (fflush(stdout) || ferror(stdout)) {
+        fprintf(stderr, "%s: error: cannot write to standard output\n",
+                cli_prog);
+        return 1;
     }
     return 0;
 }
