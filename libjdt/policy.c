@@ -28,6 +28,7 @@
 #include <string.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #define PF_MAGIC "\x89JDT\r\n\x1a\n"
@@ -353,7 +354,7 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     if (w->page <= 0)
         w->page = 4096;
     w->path = malloc(n + 1);
-    w->tmp = malloc(n + 32);
+    w->tmp = malloc(n + 48);
     w->dir = malloc(n + 2);
     if (w->tmp)
         w->tmp[0] = '\0';
@@ -382,9 +383,22 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     } else {
         strcpy(w->dir, ".");
     }
-    snprintf(w->tmp, n + 32, "%.*s.%s.tmp.XXXXXX", (int)(base - path), path,
-             base);
-    w->fd = mkstemp(w->tmp);
+    /* ".NAME.tmp.PID.NANOSECONDS": O_EXCL makes it ours; mode 0666 less
+     * the umask, like any new file (mkstemp would give 0600) */
+    {
+        int tries;
+        w->fd = -1;
+        for (tries = 0; tries < 64 && w->fd < 0; tries++) {
+            struct timespec ts;
+            clock_gettime(CLOCK_REALTIME, &ts);
+            snprintf(w->tmp, n + 48, "%.*s.%s.tmp.%ld.%ld%02d",
+                     (int)(base - path), path, base, (long)getpid(),
+                     (long)ts.tv_nsec, tries);
+            w->fd = open(w->tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+            if (w->fd < 0 && errno != EEXIST)
+                break;
+        }
+    }
     if (w->fd < 0) {
         rc = io_err(err, JDT_E_CREATE, "cannot create a file beside", path,
                     errno);
@@ -392,7 +406,6 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
         pf_abort(w);
         return rc;
     }
-    (void)fcntl(w->fd, F_SETFD, FD_CLOEXEC);
     w->m.p = *p;
     layout_of(&p->grid, &w->m.L);
     w->m.completed = 0;
