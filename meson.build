@@ -19,6 +19,13 @@ install_headers('include/jdt.h')
 subdir('libjdt')
 subdir('tools')
 
+pymod = import('python')
+py = pymod.find_installation(required: get_option('python'), modules: ['cffi'])
+py_dep = py.found() ? py.dependency(required: get_option('python')) : disabler()
+if py.found() and py_dep.found()
+  subdir('bindings/python')
+endif
+
 check_dep = dependency('check', required: get_option('tests'))
 if check_dep.found()
   subdir('tests')
@@ -38,4 +45,5 @@ pkg.generate(libjdt,
   name: 'libjdt',
   description: 'Minimum joint-disturbance-torque motion planning for a 3R planar arm')
 
-summary({'openmp': omp_dep.found(), 'tests': check_dep.found()})
+summary({'openmp': omp_dep.found(), 'tests': check_dep.found(),
+         'python': py.found() and py_dep.found()})
