@@ -20,7 +20,8 @@ subdir('libjdt')
 subdir('tools')
 
 pymod = import('python')
-py = pymod.find_installation(required: get_option('python'), modules: ['cffi'])
+py = pymod.find_installation(required: get_option('python'), modules: ['cffi'],
+                              pure: false)
 py_dep = py.found() ? py.dependency(required: get_option('python')) : disabler()
 if py.found() and py_dep.found()
   subdir('bindings/python')

@@ -7,6 +7,7 @@ jdt_ext = py.extension_module('_jdt_cffi', cffi_c,
   dependencies: [py_dep, omp_dep, m_dep],
   override_options: ['warning_level=0'],
   install: true,
+  install_tag: 'python-runtime',
   subdir: 'jdt')
 
 jdt_py_sources = ['__init__.py', '_arrays.py', 'errors.py', 'model.py', 'policy.py',
