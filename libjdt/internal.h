@@ -108,6 +108,7 @@ typedef struct task_row {
     double v0[2];
     double s2, s3, s23, c2, c3, c23;
     double phi[3];     /* absolute link angles */
+    double cphi[3], sphi[3]; /* their cosines and sines */
     arm_inertia D;
     double tau1[3];    /* d tau / d alpha */
     double taud1[3];   /* d tau_d / d alpha */

@@ -100,8 +100,10 @@ int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
     r->phi[1] = r->phi[0] + r->theta[1];
     r->phi[2] = r->phi[1] + theta3;
     for (i = 0; i < 3; i++) {
-        ex[i] = l[i] * cos(r->phi[i]);
-        ey[i] = l[i] * sin(r->phi[i]);
+        r->cphi[i] = cos(r->phi[i]);
+        r->sphi[i] = sin(r->phi[i]);
+        ex[i] = l[i] * r->cphi[i];
+        ey[i] = l[i] * r->sphi[i];
     }
     J3[0] = -ey[2];
     J3[1] = ex[2];
@@ -154,8 +156,8 @@ void task_state_eval(const task_ctx *c, const task_row *r, double w3,
     w[2] = w[1] + w3;
     for (i = 0; i < 3; i++) {
         const double w2 = w[i] * w[i] * l[i];
-        jx -= w2 * cos(r->phi[i]);
-        jy -= w2 * sin(r->phi[i]);
+        jx -= w2 * r->cphi[i];
+        jy -= w2 * r->sphi[i];
     }
     a[0] = r->xdd[0] - jx;
     a[1] = r->xdd[1] - jy;
