@@ -279,13 +279,19 @@ JDT_EXPORT int jdt_resolve(const jdt_problem *p, double t, double theta3,
 typedef int (*jdt_progress_fn)(void *userdata, int32_t stages_done,
                                int32_t stages_total);
 
+typedef enum jdt_solve_method {
+    JDT_SOLVE_FAST = 0,     /* exact pruning of the controls (default) */
+    JDT_SOLVE_REFERENCE = 1 /* every control of every node: the reference */
+} jdt_solve_method;
+
 typedef struct jdt_solve_options {
     int threads;              /* 0: the OpenMP default; 1 without OpenMP */
     jdt_progress_fn progress; /* may be NULL */
     void *userdata;
+    int method;               /* jdt_solve_method; both give the same bytes */
 } jdt_solve_options;
 
-/* Defaults: threads 0, no callback. */
+/* Defaults: threads 0, no callback, JDT_SOLVE_FAST. */
 JDT_EXPORT void jdt_solve_options_init(jdt_solve_options *o);
 
 /* Solve *p by backward DP and write the policy file `path`: written to a
@@ -293,7 +299,8 @@ JDT_EXPORT void jdt_solve_options_init(jdt_solve_options *o);
  * the old file or a complete policy, never a partial one.
  * opt may be NULL.  If cost0 is not NULL it receives the DP cost-to-go at
  * the problem's start state.
- * Errors: all of jdt_problem_validate(), JDT_E_THREADS, JDT_E_CREATE,
+ * Errors: all of jdt_problem_validate(), JDT_E_THREADS, JDT_E_ARGUMENT
+ * (unknown method), JDT_E_CREATE,
  * JDT_E_NOSPACE, JDT_E_IO, JDT_E_NOMEM, JDT_E_CANCELLED, JDT_E_NO_SOLUTION
  * (the start state has infinite cost-to-go; no file is written). */
 JDT_EXPORT int jdt_solve(const jdt_problem *p, const char *path,

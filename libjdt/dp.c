@@ -33,18 +33,24 @@ void jdt_solve_options_init(jdt_solve_options *o)
 {
     if (o) {
         o->threads = 0;
+        o->method = JDT_SOLVE_FAST;
         o->progress = NULL;
         o->userdata = NULL;
     }
 }
 
+#define DP_BLOCK 4 /* block-min table: DP_BLOCK x DP_BLOCK nodes a cell */
+
 typedef struct dp_ctx {
     const jdt_problem *p;
     task_ctx task;
     const jdt_axis *ath, *aw, *au;
-    double hth, hw, hu, dt, tol;
+    double hth, hw, hu, dt, half_dt2, tol;
     int32_t nth, nw, nu;
+    int fast;                       /* node_fast for stages k < N-2 */
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
+    double *bmin;                   /* block minima of V_{k+1} */
+    int32_t nbth, nbw;
 } dp_ctx;
 
 static int feas_table(const void *ud, int32_t i)
@@ -59,6 +65,196 @@ static double terminal_cost(const dp_ctx *c, double th, double w)
                : INFINITY;
 }
 
+/* The state of one node: everything its controls share. */
+typedef struct dp_node {
+    double th, w, a0, inv_a1, q[3];
+} dp_node;
+
+/* The exact cost of control u from a node, as the reference loop computes
+ * it: +inf when the successor leaves the box. */
+static inline double node_cost(const dp_ctx *c, const double *Vnext,
+                               const dp_node *n, int32_t u, int to_terminal)
+{
+    const double tau3 = c->au->min + (double)u * c->hu;
+    const double alpha = control_alpha(tau3, n->a0, n->inv_a1);
+    const double P = n->q[0] + alpha * (n->q[1] + alpha * n->q[2]);
+    double th2, w2;
+    step_state(n->th, n->w, alpha, c->dt, c->half_dt2, &th2, &w2);
+    if (!(th2 >= c->ath->min && th2 <= c->ath->max && w2 >= c->aw->min &&
+          w2 <= c->aw->max))
+        return INFINITY;
+    return c->dt * P +
+           (to_terminal ? terminal_cost(c, th2, w2)
+                        : lookup_cost(Vnext, c->ath, c->hth, c->aw, c->hw,
+                                      c->p->interp, th2, w2));
+}
+
+/* Reference: every control in [lo, hi], the lowest index wins ties. */
+static inline void node_scan(const dp_ctx *c, const double *Vnext,
+                             const dp_node *n, int32_t lo, int32_t hi,
+                             int to_terminal, double *best, int32_t *arg)
+{
+    int32_t u;
+    for (u = lo; u <= hi; u++) {
+        const double cost = node_cost(c, Vnext, n, u, to_terminal);
+        if (cost < *best) {
+            *best = cost;
+            *arg = u;
+        }
+    }
+}
+
+/* Minimum of the block-min table over the blocks covering node rows
+ * [i0, i1] and columns [j0, j1]: a lower bound of V over that rectangle. */
+static double block_min(const dp_ctx *c, int32_t i0, int32_t i1, int32_t j0,
+                        int32_t j1)
+{
+    const int32_t b0 = i0 / DP_BLOCK, b1 = i1 / DP_BLOCK;
+    const int32_t d0 = j0 / DP_BLOCK, d1 = j1 / DP_BLOCK;
+    double m = INFINITY;
+    int32_t a, b;
+    for (a = b0; a <= b1; a++)
+        for (b = d0; b <= d1; b++) {
+            const double v = c->bmin[(size_t)a * (size_t)c->nbw + (size_t)b];
+            if (v < m)
+                m = v;
+        }
+    return m;
+}
+
+/* Successor node range of control u (clamped into the box): the nearest
+ * node, or the bracketing cell's two nodes, on each axis. */
+static void succ_nodes(const dp_ctx *c, const dp_node *n, int32_t u,
+                       int32_t *ilo, int32_t *ihi, int32_t *jlo, int32_t *jhi)
+{
+    const double tau3 = c->au->min + (double)u * c->hu;
+    const double alpha = control_alpha(tau3, n->a0, n->inv_a1);
+    double th2, w2;
+    step_state(n->th, n->w, alpha, c->dt, c->half_dt2, &th2, &w2);
+    th2 = th2 < c->ath->min ? c->ath->min : th2 > c->ath->max ? c->ath->max : th2;
+    w2 = w2 < c->aw->min ? c->aw->min : w2 > c->aw->max ? c->aw->max : w2;
+    if (c->p->interp == JDT_INTERP_NEAREST) {
+        *ilo = *ihi = axis_nearest(c->ath, c->hth, th2);
+        *jlo = *jhi = axis_nearest(c->aw, c->hw, w2);
+    } else {
+        double f;
+        *ilo = axis_cell(c->ath, c->hth, th2, &f);
+        *ihi = *ilo + 1;
+        *jlo = axis_cell(c->aw, c->hw, w2, &f);
+        *jhi = *jlo + 1;
+    }
+}
+
+/* Control index interval whose alpha lies in [alo, ahi], widened by `pad`
+ * controls on each side and clipped to the axis; returns 0 if empty. */
+static int alpha_to_controls(const dp_ctx *c, const dp_node *n, double alo,
+                             double ahi, int32_t pad, int32_t *lo, int32_t *hi)
+{
+    /* alpha(u) = A0 + A1 u in real arithmetic */
+    const double A0 = (c->au->min - n->a0) * n->inv_a1;
+    const double A1 = c->hu * n->inv_a1;
+    double u0 = (alo - A0) / A1, u1 = (ahi - A0) / A1;
+    if (u0 > u1) {
+        const double t = u0;
+        u0 = u1;
+        u1 = t;
+    }
+    if (!(u1 >= -(double)pad) || !(u0 <= (double)(c->nu - 1 + pad)))
+        return 0;
+    u0 = floor(u0) - pad;
+    u1 = ceil(u1) + pad;
+    *lo = u0 < 0.0 ? 0 : (int32_t)u0;
+    *hi = u1 > (double)(c->nu - 1) ? c->nu - 1 : (int32_t)u1;
+    return *lo <= *hi;
+}
+
+/* Exact pruning (same result as node_scan over every control):
+ *  1. the controls whose successor can lie in the box form an interval;
+ *  2. V over all their successors is >= Vlow, a block-min bound;
+ *  3. P is a convex quadratic in the control, so once the control nearest
+ *     P's vertex gives a cost `best`, only controls with
+ *     dt P(u) + Vlow <= best can do better, and they form an interval
+ *     around the vertex, found by the quadratic formula with margins far
+ *     above rounding error;
+ *  4. that interval is scanned exactly like the reference loop. */
+static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
+                      double *best, int32_t *arg)
+{
+    const double dt = c->dt, h2 = c->half_dt2;
+    const double *q = n->q;
+    double alo, ahi, a, Vlow, Vsafe, av, Pv, amax, Pmax, b0;
+    int32_t lo, hi, u0, ilo, ihi, jlo, jhi, i2lo, i2hi, j2lo, j2hi;
+
+    *best = INFINITY;
+    *arg = -1;
+    /* 1. in-box alpha range (both axes), then controls, padded */
+    alo = (c->aw->min - n->w) / dt;
+    ahi = (c->aw->max - n->w) / dt;
+    a = (c->ath->min - n->th - n->w * dt) / h2;
+    if (a > alo)
+        alo = a;
+    a = (c->ath->max - n->th - n->w * dt) / h2;
+    if (a < ahi)
+        ahi = a;
+    if (!(isfinite(alo) && isfinite(ahi) && isfinite(n->inv_a1) &&
+          q[2] > 0.0 && isfinite(q[0] + q[1] + q[2]))) {
+        node_scan(c, Vnext, n, 0, c->nu - 1, 0, best, arg);
+        return;
+    }
+    if (alo > ahi) {
+        /* empty up to rounding: scan the few controls at the edge */
+        const double m = 0.5 * (alo + ahi);
+        alo = ahi = m;
+    }
+    if (!alpha_to_controls(c, n, alo, ahi, 2, &lo, &hi))
+        return; /* every successor leaves the box */
+    /* 2. lower bound of V over every successor of [lo, hi] (monotone in u) */
+    succ_nodes(c, n, lo, &ilo, &ihi, &jlo, &jhi);
+    succ_nodes(c, n, hi, &i2lo, &i2hi, &j2lo, &j2hi);
+    Vlow = block_min(c, ilo < i2lo ? ilo : i2lo, ihi > i2hi ? ihi : i2hi,
+                     jlo < j2lo ? jlo : j2lo, jhi > j2hi ? jhi : j2hi);
+    if (!(Vlow < INFINITY))
+        return; /* every successor is infeasible */
+    Vsafe = Vlow - 1e-12 * fabs(Vlow);
+    /* 3. the control nearest the vertex of P */
+    av = -q[1] / (2.0 * q[2]);
+    {
+        const double A0 = (c->au->min - n->a0) * n->inv_a1;
+        const double A1 = c->hu * n->inv_a1;
+        const double uv = (av - A0) / A1;
+        u0 = uv <= (double)lo ? lo : uv >= (double)hi ? hi : (int32_t)floor(uv + 0.5);
+    }
+    b0 = node_cost(c, Vnext, n, u0, 0);
+    if (!(b0 < INFINITY)) {
+        node_scan(c, Vnext, n, lo, hi, 0, best, arg);
+        return;
+    }
+    Pv = q[0] + av * (q[1] + av * q[2]);
+    amax = fabs(alo) > fabs(ahi) ? fabs(alo) : fabs(ahi);
+    if (fabs(av) > amax)
+        amax = fabs(av);
+    Pmax = (b0 - Vsafe) / dt +
+           1e-12 * ((fabs(b0) + fabs(Vsafe)) / dt + fabs(q[0]) +
+                    fabs(q[1]) * amax + q[2] * amax * amax);
+    {
+        const double d = (Pmax - Pv) / q[2];
+        const double half = d > 0.0 ? sqrt(d) : 0.0;
+        int32_t l2, h2i;
+        if (!alpha_to_controls(c, n, av - half, av + half, 1, &l2, &h2i)) {
+            l2 = h2i = u0;
+        }
+        if (l2 < lo)
+            l2 = lo;
+        if (h2i > hi)
+            h2i = hi;
+        if (u0 < l2)
+            l2 = u0;
+        if (u0 > h2i)
+            h2i = u0;
+        node_scan(c, Vnext, n, l2, h2i, 0, best, arg);
+    }
+}
+
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.
  * Returns 1 if the row's state is feasible. */
 static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
@@ -67,55 +263,75 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
     const jdt_problem *p = c->p;
     const int32_t N = p->grid.stages;
     const double t = p->path.duration * (double)k / (double)(N - 1);
-    const double th = axis_node(c->ath, c->hth, i);
-    const double dt = c->dt, half_dt2 = 0.5 * dt * dt;
-    const double thmin = c->ath->min, thmax = c->ath->max;
-    const double wmin = c->aw->min, wmax = c->aw->max;
     const int last = (k == N - 1), to_terminal = (k == N - 2);
+    const int fast = c->fast && !last && !to_terminal;
+    dp_node n;
     task_row r;
-    int32_t j, u;
+    int32_t j;
 
-    if (!task_row_eval(&c->task, t, th, &r)) {
+    n.th = axis_node(c->ath, c->hth, i);
+    if (!task_row_eval(&c->task, t, n.th, &r)) {
         for (j = 0; j < c->nw; j++) {
             V[j] = INFINITY;
             ctrl[j] = -1;
         }
         return 0;
     }
+    n.inv_a1 = 1.0 / r.a1;
     for (j = 0; j < c->nw; j++) {
-        const double w = axis_node(c->aw, c->hw, j);
         task_state s;
-        double q[3], best = INFINITY, inv_a1;
+        double best = INFINITY;
         int32_t arg = -1;
-        task_state_eval(&c->task, &r, w, &s);
-        criterion_quad(p->criterion, &r, &s, q);
-        inv_a1 = 1.0 / r.a1;
-        for (u = 0; u < c->nu; u++) {
-            const double tau3 = c->au->min + (double)u * c->hu;
-            const double alpha = control_alpha(tau3, s.a0, inv_a1);
-            const double P = q[0] + alpha * (q[1] + alpha * q[2]);
-            double cost;
-            if (last) {
-                cost = P;
-            } else {
-                double th2, w2;
-                step_state(th, w, alpha, dt, half_dt2, &th2, &w2);
-                if (!(th2 >= thmin && th2 <= thmax && w2 >= wmin && w2 <= wmax))
-                    continue;
-                cost = dt * P +
-                       (to_terminal ? terminal_cost(c, th2, w2)
-                                    : lookup_cost(Vnext, c->ath, c->hth, c->aw,
-                                                  c->hw, p->interp, th2, w2));
+        n.w = axis_node(c->aw, c->hw, j);
+        task_state_eval(&c->task, &r, n.w, &s);
+        criterion_quad(p->criterion, &r, &s, n.q);
+        n.a0 = s.a0;
+        if (last) {
+            /* the instantaneous P over every control */
+            int32_t u;
+            for (u = 0; u < c->nu; u++) {
+                const double tau3 = c->au->min + (double)u * c->hu;
+                const double alpha = control_alpha(tau3, n.a0, n.inv_a1);
+                const double P = n.q[0] + alpha * (n.q[1] + alpha * n.q[2]);
+                if (P < best) {
+                    best = P;
+                    arg = u;
+                }
             }
-            if (cost < best) {
-                best = cost;
-                arg = u;
-            }
+            best = fabs(n.w) <= c->tol ? 0.0 : INFINITY;
+        } else if (fast) {
+            node_fast(c, Vnext, &n, &best, &arg);
+        } else {
+            node_scan(c, Vnext, &n, 0, c->nu - 1, to_terminal, &best, &arg);
         }
-        V[j] = last ? (fabs(w) <= c->tol ? 0.0 : INFINITY) : best;
+        V[j] = best;
         ctrl[j] = (int16_t)arg;
     }
     return 1;
+}
+
+/* Block minima of a finished stage's cost-to-go (for node_fast). */
+static void build_block_min(dp_ctx *c, const double *V, int threads)
+{
+    int32_t a;
+    (void)threads;
+#ifdef JDT_HAVE_OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+    for (a = 0; a < c->nbth; a++) {
+        int32_t b;
+        for (b = 0; b < c->nbw; b++) {
+            double m = INFINITY;
+            int32_t i, j;
+            for (i = a * DP_BLOCK; i < (a + 1) * DP_BLOCK && i < c->nth; i++)
+                for (j = b * DP_BLOCK; j < (b + 1) * DP_BLOCK && j < c->nw; j++) {
+                    const double v = V[(size_t)i * (size_t)c->nw + (size_t)j];
+                    if (v < m)
+                        m = v;
+                }
+            c->bmin[(size_t)a * (size_t)c->nbw + (size_t)b] = m;
+        }
+    }
 }
 
 int jdt_solve(const jdt_problem *p, const char *path,
@@ -138,6 +354,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
         o = *opt;
     else
         jdt_solve_options_init(&o);
+    if (o.method != JDT_SOLVE_FAST && o.method != JDT_SOLVE_REFERENCE)
+        return err_set(err, JDT_E_ARGUMENT,
+                       "options.method = %d: must be JDT_SOLVE_FAST (0) or "
+                       "JDT_SOLVE_REFERENCE (1)",
+                       o.method);
     if (o.threads < 0 || o.threads > 4096)
         return err_set(err, JDT_E_THREADS,
                        "threads = %d: must be 0 (default) or 1..4096",
@@ -165,13 +386,18 @@ int jdt_solve(const jdt_problem *p, const char *path,
     c.nu = c.au->n;
     N = p->grid.stages;
     c.dt = p->path.duration / (double)(N - 1);
+    c.half_dt2 = 0.5 * c.dt * c.dt;
     c.tol = problem_terminal_tol(p);
+    c.fast = o.method == JDT_SOLVE_FAST;
+    c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
+    c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
     nodes = (size_t)c.nth * (size_t)c.nw;
 
     Vnext = malloc(nodes * sizeof *Vnext);
     Vcur = malloc(nodes * sizeof *Vcur);
     feas = malloc((size_t)c.nth);
-    if (!Vnext || !Vcur || !feas) {
+    c.bmin = malloc((size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin);
+    if (!Vnext || !Vcur || !feas || !c.bmin) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values", nodes);
         goto out;
@@ -212,6 +438,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
             Vnext = Vcur;
             Vcur = tmp;
         }
+        if (c.fast && k - 1 < N - 2)
+            build_block_min(&c, Vnext, threads);
         if (o.progress && o.progress(o.userdata, N - k, N)) {
             rc = err_set(err, JDT_E_CANCELLED,
                          "solve cancelled by the progress callback after %ld of "
@@ -244,5 +472,6 @@ out:
     free(Vnext);
     free(Vcur);
     free(feas);
+    free(c.bmin);
     return rc;
 }

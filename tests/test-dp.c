@@ -399,6 +399,113 @@ START_TEST(threads_bit_identical)
 }
 END_TEST
 
+/* The pruned solver writes the same bytes as the reference loop over every
+ * control, on random grids where controls hit the bounds, successors leave
+ * the box and part of the box is infeasible. */
+static void fast_vs_reference(int interp, int n)
+{
+    int m, solved = 0;
+    for (m = 0; m < n; m++) {
+        jdt_problem p;
+        jdt_solve_options o;
+        jdt_error e;
+        char pa[300], pb[300];
+        unsigned char *a = NULL, *b = NULL;
+        long la, lb;
+        int ra, rb;
+        random_problem(&p, interp, m % 2 ? JDT_CRITERION_P2 : JDT_CRITERION_P1);
+        /* finer than the exhaustive-search problems: more nodes and
+         * controls, so that pruning has something to prune */
+        p.grid.theta3.n = 5 + (int)urand(0, 40);
+        p.grid.dtheta3.n = 3 + (int)urand(0, 30);
+        p.grid.tau3.n = 2 + (int)urand(0, 80);
+        p.terminal_tol = p.grid.dtheta3.max; /* mostly solvable */
+        {
+            /* controls that cover the torque holding ddtheta3 = 0 at the
+             * start's theta3 at every stage, plus a margin */
+            int k;
+            double lo = p.grid.tau3.min, hi = p.grid.tau3.max;
+            for (k = 0; k < p.grid.stages; k++) {
+                jdt_resolved r;
+                const double t = p.path.duration * k / (p.grid.stages - 1);
+                if (jdt_resolve(&p, t, p.start_theta3, 0.0, &r, NULL) == JDT_OK) {
+                    lo = fmin(lo, r.a0 - 0.1 * fabs(r.a0) - 0.01);
+                    hi = fmax(hi, r.a0 + 0.1 * fabs(r.a0) + 0.01);
+                }
+            }
+            p.grid.tau3.min = lo;
+            p.grid.tau3.max = hi;
+        }
+        if (urand(0, 1) < 0.5) {
+            /* wide control bounds: many successors leave the box */
+            p.grid.tau3.min -= urand(0, 20);
+            p.grid.tau3.max += urand(0, 20);
+        }
+        snprintf(pa, sizeof pa, "%s/fast.jdtp", tmpdir);
+        snprintf(pb, sizeof pb, "%s/ref.jdtp", tmpdir);
+        jdt_solve_options_init(&o);
+        o.method = JDT_SOLVE_FAST;
+        ra = jdt_solve(&p, pa, &o, NULL, &e);
+        o.method = JDT_SOLVE_REFERENCE;
+        rb = jdt_solve(&p, pb, &o, NULL, &e);
+        ck_assert_int_eq(ra, rb);
+        if (ra == JDT_OK) {
+            solved++;
+            ck_assert_int_eq(read_file(pa, &a, &la), 0);
+            ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+            ck_assert_int_eq(la, lb);
+            ck_assert_msg(memcmp(a, b, (size_t)la) == 0,
+                          "problem %d (%s): fast and reference files differ", m,
+                          interp ? "bilinear" : "nearest");
+            free(a);
+            free(b);
+        }
+        unlink(pa);
+        unlink(pb);
+    }
+    fprintf(stderr, "fast vs reference (%s): %d problems, %d solvable\n",
+            interp ? "bilinear" : "nearest", n, solved);
+    ck_assert_int_gt(solved, n / 4);
+}
+
+START_TEST(fast_equals_reference_nearest) { fast_vs_reference(0, 120); }
+END_TEST
+
+START_TEST(fast_equals_reference_bilinear) { fast_vs_reference(1, 120); }
+END_TEST
+
+/* The paper's grid shape at a few stages: fast and reference agree. */
+START_TEST(fast_equals_reference_paper_rows)
+{
+    int interp;
+    for (interp = 0; interp < 2; interp++) {
+        jdt_problem p;
+        jdt_solve_options o;
+        char pa[300], pb[300];
+        unsigned char *a, *b;
+        long la, lb;
+        jdt_problem_preset(&p, "paper", NULL);
+        p.interp = interp;
+        p.grid.theta3.n = 1481;
+        p.grid.stages = 8;
+        p.terminal_tol = 1.0;
+        snprintf(pa, sizeof pa, "%s/pf.jdtp", tmpdir);
+        snprintf(pb, sizeof pb, "%s/pr.jdtp", tmpdir);
+        jdt_solve_options_init(&o);
+        ck_assert_int_eq(jdt_solve(&p, pa, &o, NULL, NULL), JDT_OK);
+        o.method = JDT_SOLVE_REFERENCE;
+        ck_assert_int_eq(jdt_solve(&p, pb, &o, NULL, NULL), JDT_OK);
+        ck_assert_int_eq(read_file(pa, &a, &la), 0);
+        ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+        ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
+        free(a);
+        free(b);
+        unlink(pa);
+        unlink(pb);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("dp");
@@ -414,6 +521,11 @@ int main(void)
     tcase_add_test(tc, exhaustive_nearest);
     tcase_add_test(tc, exhaustive_bilinear);
     tcase_add_test(tc, no_solution_agrees);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("fast");
+    tcase_add_test(tc, fast_equals_reference_nearest);
+    tcase_add_test(tc, fast_equals_reference_bilinear);
+    tcase_add_test(tc, fast_equals_reference_paper_rows);
     suite_add_tcase(s, tc);
     tc = tcase_create("threads");
     tcase_add_test(tc, threads_bit_identical);

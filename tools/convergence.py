@@ -25,11 +25,15 @@ def main() -> int:
     ap.add_argument("--out", required=True)
     ap.add_argument("--criterion", default="P1", choices=["P1", "P2"])
     ap.add_argument("--levels", type=int, default=4)
+    ap.add_argument("--render-only", action="store_true",
+                    help="rewrite the table from the JSON of an earlier run")
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     results = []
-    for nth, nw in LEVELS[: a.levels]:
+    if a.render_only:
+        results = json.loads((out / f"convergence-{a.criterion}.json").read_text())
+    for nth, nw in ([] if a.render_only else LEVELS[: a.levels]):
         for mode in ("nearest", "bilinear"):
             pol = out / f"policy-{a.criterion}-{mode}-{nth}x{nw}.jdtp"
             solve = json.loads(run([f"{a.bin}/jdt-solve", "--preset", "paper", "--criterion",
@@ -48,8 +52,8 @@ def main() -> int:
             results.append(row)
             print(json.dumps(row), file=sys.stderr)
     lines = [f"Criterion {a.criterion}; 101 controls, 301 stages; cost = sum of dt * P over the stages.",
-             "", "| theta3 x dtheta3 nodes | lookup | DP cost-to-go | traced cost | traced / DP | solve (s) |",
-             "|---|---|---:|---:|---:|---:|"]
+             "", "| theta3 x dtheta3 nodes | lookup | DP cost-to-go | traced cost | traced / DP |",
+             "|---|---|---:|---:|---:|"]
     notes = []
     for r in results:
         if r["traced_cost"] is None:
@@ -59,7 +63,7 @@ def main() -> int:
             traced = f"{r['traced_cost']:.2f}"
             ratio = f"{r['traced_cost'] / r['dp_cost']:.3f}"
         lines.append(f"| {r['theta3_n']} x {r['dtheta3_n']} | {r['interp']} | {r['dp_cost']:.2f} | "
-                     f"{traced} | {ratio} | {r['seconds']:.1f} |")
+                     f"{traced} | {ratio} |")
     if notes:
         lines += ["", "Traces that failed:"] + [f"{i + 1}. {n[2:]}" for i, n in enumerate(notes)]
     text = "\n".join(lines)

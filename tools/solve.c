@@ -38,6 +38,8 @@ static const char usage[] =
     "      --a1-min X          feasibility: |a1| >= X (kg m^2)\n"
     "      --terminal-tol X    |dtheta3(T)| <= X (0: half a dtheta3 cell)\n"
     "      --threads N         worker threads (0: all)\n"
+    "      --method fast|reference  exact pruning (default) or every control;\n"
+    "                          both write the same bytes\n"
     "  -q, --quiet             no progress line\n"
     "  -h, --help              this text\n"
     "\n"
@@ -169,6 +171,10 @@ int main(int argc, char **argv)
             p.a1_min = cli_double(a, cli_value(argc, argv, &i));
         } else if (!strcmp(a, "--terminal-tol")) {
             p.terminal_tol = cli_double(a, cli_value(argc, argv, &i));
+        } else if (!strcmp(a, "--method")) {
+            o.method = choice(a, cli_value(argc, argv, &i), "fast", "reference")
+                           ? JDT_SOLVE_REFERENCE
+                           : JDT_SOLVE_FAST;
         } else if (!strcmp(a, "--threads")) {
             o.threads = (int)cli_long(a, cli_value(argc, argv, &i));
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {

@@ -112,10 +112,14 @@ int jdt_path_eval(const jdt_path *path, double t, double x[2], double xd[2],
 typedef int (*jdt_progress_fn)(void *userdata, int32_t stages_done,
                                int32_t stages_total);
 
+#define JDT_SOLVE_FAST ...
+#define JDT_SOLVE_REFERENCE ...
+
 typedef struct jdt_solve_options {
     int threads;
     jdt_progress_fn progress;
     void *userdata;
+    int method;
 } jdt_solve_options;
 
 void jdt_solve_options_init(jdt_solve_options *o);

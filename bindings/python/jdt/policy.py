@@ -44,7 +44,7 @@ def _jdt_py_progress(userdata, done, total):
 
 
 def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[ProgressFn] = None,
-          threads: int = 0) -> "Policy":
+          threads: int = 0, method: str = "fast") -> "Policy":
     """Solve `problem` by DP, write the policy file `path`, and open it.
 
     Args:
@@ -56,6 +56,8 @@ def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[Pr
             An exception raised inside it (KeyboardInterrupt included) stops
             the solve and is re-raised.
         threads: worker threads, 0 for the OpenMP default.
+        method: "fast" (exact pruning) or "reference" (every control); both
+            write the same bytes.
     Returns:
         the opened :class:`jdt.Policy`.
     """
@@ -63,6 +65,10 @@ def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[Pr
     opts = ffi.new("jdt_solve_options *")
     lib.jdt_solve_options_init(opts)
     opts.threads = int(threads)
+    methods = {"fast": lib.JDT_SOLVE_FAST, "reference": lib.JDT_SOLVE_REFERENCE}
+    if method not in methods:
+        raise ValueError(f"method = {method!r}: must be 'fast' or 'reference'")
+    opts.method = methods[method]
     state = _SolveState(progress)
     handle = ffi.new_handle(state)
     opts.progress = lib._jdt_py_progress

@@ -155,3 +155,11 @@ def test_sigint_during_solve(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         jdt.solve(big, tmp_path / "s.jdtp")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_reference_method_same_bytes(tmp_path):
+    jdt.solve(small_problem(), tmp_path / "f.jdtp").close()
+    jdt.solve(small_problem(), tmp_path / "r.jdtp", method="reference").close()
+    assert (tmp_path / "f.jdtp").read_bytes() == (tmp_path / "r.jdtp").read_bytes()
+    with pytest.raises(ValueError, match="method"):
+        jdt.solve(small_problem(), tmp_path / "x.jdtp", method="slow")
