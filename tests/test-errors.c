@@ -1515,7 +1515,8 @@ END_TEST
 
 /* ------------------------------------------------------------------------ */
 
-static void rm_tree(const char *dir)
+/* Remove everything inside dir (not dir itself). */
+static void rm_contents(const char *dir)
 {
     DIR *d = opendir(dir);
     struct dirent *de;
@@ -1527,35 +1528,24 @@ static void rm_tree(const char *dir)
         if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, ".."))
             continue;
         snprintf(sub, sizeof sub, "%s/%s", dir, de->d_name);
-        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode))
-            rm_tree(sub);
-        else
+        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode)) {
+            rm_contents(sub);
+            rmdir(sub);
+        } else {
             unlink(sub);
+        }
     }
     closedir(d);
+}
+
+static void rm_tree(const char *dir)
+{
+    rm_contents(dir);
     rmdir(dir);
 }
 
 /* Remove everything left in tmpdir between tests that list it. */
-static void clean_tmpdir(void)
-{
-    DIR *d = opendir(tmpdir);
-    struct dirent *de;
-    char sub[8192];
-    if (!d)
-        return;
-    while ((de = readdir(d)) != NULL) {
-        struct stat st;
-        if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, ".."))
-            continue;
-        snprintf(sub, sizeof sub, "%s/%s", tmpdir, de->d_name);
-        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode))
-            rm_tree(sub);
-        else
-            unlink(sub);
-    }
-    closedir(d);
-}
+static void clean_tmpdir(void) { rm_contents(tmpdir); }
 
 static Suite *errors_suite(void)
 {
