@@ -50,6 +50,7 @@ typedef struct dp_ctx {
     int fast;                       /* node_fast for stages k < N-2 */
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
     double *bmin;                   /* block minima of V_{k+1} */
+    double vmin;                    /* minimum of V_{k+1} */
     int32_t nbth, nbw;
 } dp_ctx;
 
@@ -113,6 +114,10 @@ static double block_min(const dp_ctx *c, int32_t i0, int32_t i1, int32_t j0,
     const int32_t d0 = j0 / DP_BLOCK, d1 = j1 / DP_BLOCK;
     double m = INFINITY;
     int32_t a, b;
+    /* a wide rectangle (long stages) is bounded by the stage minimum:
+     * weaker, but O(1) */
+    if ((int64_t)(b1 - b0 + 1) * (int64_t)(d1 - d0 + 1) > 32)
+        return c->vmin;
     for (a = b0; a <= b1; a++)
         for (b = d0; b <= d1; b++) {
             const double v = c->bmin[(size_t)a * (size_t)c->nbw + (size_t)b];
@@ -331,6 +336,14 @@ static void build_block_min(dp_ctx *c, const double *V, int threads)
                 }
             c->bmin[(size_t)a * (size_t)c->nbw + (size_t)b] = m;
         }
+    }
+    {
+        size_t q, nb = (size_t)c->nbth * (size_t)c->nbw;
+        double m = INFINITY;
+        for (q = 0; q < nb; q++)
+            if (c->bmin[q] < m)
+                m = c->bmin[q];
+        c->vmin = m;
     }
 }
 
