@@ -274,8 +274,9 @@ JDT_EXPORT int jdt_resolve(const jdt_problem *p, double t, double theta3,
 /* Solver                                                                    */
 /* ------------------------------------------------------------------------ */
 
-/* Progress callback: called after each stage with the number of stages
- * done; return non-zero to cancel the solve. */
+/* Progress callback: called after each stage, on the thread that called
+ * jdt_solve() and outside any parallel region, with the number of stages
+ * done; return non-zero to cancel the solve (JDT_E_CANCELLED, no file). */
 typedef int (*jdt_progress_fn)(void *userdata, int32_t stages_done,
                                int32_t stages_total);
 
@@ -297,8 +298,11 @@ JDT_EXPORT void jdt_solve_options_init(jdt_solve_options *o);
 /* Solve *p by backward DP and write the policy file `path`: written to a
  * temporary file beside it, synced and renamed into place, so `path` holds
  * the old file or a complete policy, never a partial one.
- * opt may be NULL.  If cost0 is not NULL it receives the DP cost-to-go at
- * the problem's start state.
+ * Parameters: p, the problem; path, the output file; opt, options (NULL for
+ * the defaults); cost0, if not NULL, receives the DP cost-to-go at the
+ * problem's start state (only on success); err, optional error report.
+ * Memory: two stages of cost-to-go (16 bytes a node) and a block table,
+ * whatever the number of stages.
  * Errors: all of jdt_problem_validate(), JDT_E_THREADS, JDT_E_ARGUMENT
  * (unknown method), JDT_E_CREATE,
  * JDT_E_NOSPACE, JDT_E_IO, JDT_E_NOMEM, JDT_E_CANCELLED, JDT_E_NO_SOLUTION
