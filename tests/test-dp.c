@@ -20,6 +20,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "testutil.h"
+
 static char tmpdir[256];
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
@@ -510,14 +512,8 @@ int main(void)
 {
     Suite *s = suite_create("dp");
     TCase *tc = tcase_create("exhaustive");
-    SRunner *sr;
-    int failed;
-    snprintf(tmpdir, sizeof tmpdir, "%s/jdt-test-dp-XXXXXX",
-             getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 99;
-    }
+    int rc;
+    test_tmpdir(tmpdir, sizeof tmpdir, "dp");
     tcase_add_test(tc, exhaustive_nearest);
     tcase_add_test(tc, exhaustive_bilinear);
     tcase_add_test(tc, no_solution_agrees);
@@ -530,10 +526,7 @@ int main(void)
     tc = tcase_create("threads");
     tcase_add_test(tc, threads_bit_identical);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
+    rc = test_run(s);
     rmdir(tmpdir);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return rc;
 }

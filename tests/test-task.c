@@ -6,12 +6,15 @@
  * the solver must see those states as infeasible, with the documented
  * threshold, rather than divide by a vanishing a1.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <jdt.h>
 
 #include <check.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "testutil.h"
 
 START_TEST(a1_changes_sign_in_paper_box)
 {
@@ -69,14 +72,8 @@ int main(void)
 {
     Suite *s = suite_create("task");
     TCase *tc = tcase_create("feasibility");
-    SRunner *sr;
-    int failed;
     tcase_add_test(tc, a1_changes_sign_in_paper_box);
     tcase_add_test(tc, paper_start);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return test_run(s);
 }

@@ -17,6 +17,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "testutil.h"
+
 static char tmpdir[256];
 
 static void small_problem(jdt_problem *p, int interp, int criterion,
@@ -202,14 +204,8 @@ int main(void)
 {
     Suite *s = suite_create("trace");
     TCase *tc = tcase_create("properties");
-    SRunner *sr;
-    int failed;
-    snprintf(tmpdir, sizeof tmpdir, "%s/jdt-test-trace-XXXXXX",
-             getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 99;
-    }
+    int rc;
+    test_tmpdir(tmpdir, sizeof tmpdir, "trace");
     /* _i: bit 0 interp, bit 1 criterion, bit 2 profile */
     tcase_add_loop_test(tc, properties, 0, 8);
     suite_add_tcase(s, tc);
@@ -217,10 +213,7 @@ int main(void)
     tcase_add_test(tc, roundtrip_bit_identical);
     tcase_add_test(tc, replace_existing);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
+    rc = test_run(s);
     rmdir(tmpdir);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return rc;
 }
