@@ -16,6 +16,7 @@ from typing import Dict, List
 
 import numpy as np
 
+from .errors import JdtError
 from .policy import Policy, Trajectory
 
 _JOINTS = ("joint 1", "joint 2", "joint 3")
@@ -206,12 +207,16 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     trs = {}
     for crit, given in (("P1", a.policy_p1), ("P2", a.policy_p2)):
-        with Policy.open(given or a.dir / f"policy-{crit}.jdtp") as pol:
-            if pol.problem.criterion != crit:
-                print(f"error: {pol.path} was solved for {pol.problem.criterion}, not {crit}",
-                      file=sys.stderr)
-                return 1
-            trs[crit] = pol.trace()
+        try:
+            with Policy.open(given or a.dir / f"policy-{crit}.jdtp") as pol:
+                if pol.problem.criterion != crit:
+                    print(f"error: {pol.path} was solved for {pol.problem.criterion}, not {crit}",
+                          file=sys.stderr)
+                    return 1
+                trs[crit] = pol.trace()
+        except JdtError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 1
     for f in draw_all(trs, a.dir):
         print(f)
     return 0

@@ -163,3 +163,18 @@ def test_reference_method_same_bytes(tmp_path):
     assert (tmp_path / "f.jdtp").read_bytes() == (tmp_path / "r.jdtp").read_bytes()
     with pytest.raises(ValueError, match="method"):
         jdt.solve(small_problem(), tmp_path / "x.jdtp", method="slow")
+
+
+def test_figures_cli_errors(tmp_path):
+    import jdt.figures
+    assert jdt.figures.main([str(tmp_path)]) == 1  # no policies there
+
+
+def test_figures_draw(tmp_path):
+    pytest.importorskip("matplotlib")
+    import jdt.figures
+    for crit in ("P1", "P2"):
+        jdt.solve(small_problem(criterion=crit), tmp_path / f"policy-{crit}.jdtp").close()
+    assert jdt.figures.main([str(tmp_path)]) == 0
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert len(pngs) == 8 and all((tmp_path / n).stat().st_size > 10000 for n in pngs)
