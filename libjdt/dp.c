@@ -52,6 +52,8 @@ typedef struct dp_ctx {
     double *bmin;                   /* block minima of V_{k+1} */
     double vmin;                    /* minimum of V_{k+1} */
     int32_t nbth, nbw;
+    kern_grid kg;                   /* the grid for kernel.c */
+    const double *wnode;            /* dtheta3 node values */
 } dp_ctx;
 
 static int feas_table(const void *ud, int32_t i)
@@ -67,9 +69,12 @@ static double terminal_cost(const dp_ctx *c, double th, double w)
 }
 
 /* The state of one node: everything its controls share. */
-typedef struct dp_node {
-    double th, w, a0, inv_a1, q[3];
-} dp_node;
+typedef kern_node dp_node;
+
+/* A worker's buffers: per-node a0, q0, q1 of a row and per-control costs. */
+typedef struct dp_scratch {
+    double *a0, *q0, *q1, *cost;
+} dp_scratch;
 
 /* The exact cost of control u from a node, as the reference loop computes
  * it: +inf when the successor leaves the box. */
@@ -102,6 +107,20 @@ static inline void node_scan(const dp_ctx *c, const double *Vnext,
             *best = cost;
             *arg = u;
         }
+    }
+}
+
+/* node_scan through the vectorised kernel: the same costs, the same
+ * first-lowest argmin. */
+static inline void node_scan_vec(const dp_ctx *c, const double *Vnext,
+                                 const dp_node *n, int32_t lo, int32_t hi,
+                                 double *cost, double *best, int32_t *arg)
+{
+    double b;
+    const int32_t u = kern_scan(&c->kg, Vnext, n, lo, hi, cost, &b);
+    if (b < *best) {
+        *best = b;
+        *arg = u;
     }
 }
 
@@ -183,7 +202,7 @@ static int alpha_to_controls(const dp_ctx *c, const dp_node *n, double alo,
  *     above rounding error;
  *  4. that interval is scanned exactly like the reference loop. */
 static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
-                      double *best, int32_t *arg)
+                      double *cost, double *best, int32_t *arg)
 {
     const double dt = c->dt, h2 = c->half_dt2;
     const double *q = n->q;
@@ -213,6 +232,12 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
     }
     if (!alpha_to_controls(c, n, alo, ahi, 2, &lo, &hi))
         return; /* every successor leaves the box */
+    if (c->kg.isa == KERN_ISA_AVX512) {
+        /* eight controls a step: scanning the whole in-box interval costs
+         * less than the bound below (measured, README "Speed") */
+        node_scan_vec(c, Vnext, n, lo, hi, cost, best, arg);
+        return;
+    }
     /* 2. lower bound of V over every successor of [lo, hi] (monotone in u) */
     succ_nodes(c, n, lo, &ilo, &ihi, &jlo, &jhi);
     succ_nodes(c, n, hi, &i2lo, &i2hi, &j2lo, &j2hi);
@@ -231,7 +256,7 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
     }
     b0 = node_cost(c, Vnext, n, u0, 0);
     if (!(b0 < INFINITY)) {
-        node_scan(c, Vnext, n, lo, hi, 0, best, arg);
+        node_scan_vec(c, Vnext, n, lo, hi, cost, best, arg);
         return;
     }
     Pv = q[0] + av * (q[1] + av * q[2]);
@@ -256,14 +281,14 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
             l2 = u0;
         if (u0 > h2i)
             h2i = u0;
-        node_scan(c, Vnext, n, l2, h2i, 0, best, arg);
+        node_scan_vec(c, Vnext, n, l2, h2i, cost, best, arg);
     }
 }
 
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.
  * Returns 1 if the row's state is feasible. */
 static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
-                  double *V, int16_t *ctrl)
+                  double *V, int16_t *ctrl, const dp_scratch *sc)
 {
     const jdt_problem *p = c->p;
     const int32_t N = p->grid.stages;
@@ -283,6 +308,25 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         return 0;
     }
     n.inv_a1 = 1.0 / r.a1;
+    if (fast) {
+        /* the row's node states in one vectorised pass */
+        const double *e = p->criterion == JDT_CRITERION_P1 ? r.taud1 : r.tau1;
+        kern_states(&c->task, &r, p->criterion, c->wnode, c->nw, sc->a0,
+                    sc->q0, sc->q1);
+        n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        for (j = 0; j < c->nw; j++) {
+            double best = INFINITY;
+            int32_t arg = -1;
+            n.w = c->wnode[j];
+            n.a0 = sc->a0[j];
+            n.q[0] = sc->q0[j];
+            n.q[1] = sc->q1[j];
+            node_fast(c, Vnext, &n, sc->cost, &best, &arg);
+            V[j] = best;
+            ctrl[j] = (int16_t)arg;
+        }
+        return 1;
+    }
     for (j = 0; j < c->nw; j++) {
         task_state s;
         double best = INFINITY;
@@ -304,8 +348,6 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
                 }
             }
             best = fabs(n.w) <= c->tol ? 0.0 : INFINITY;
-        } else if (fast) {
-            node_fast(c, Vnext, &n, &best, &arg);
         } else {
             node_scan(c, Vnext, &n, 0, c->nu - 1, to_terminal, &best, &arg);
         }
@@ -353,7 +395,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
     jdt_solve_options o;
     dp_ctx c;
     pf_writer *w = NULL;
-    double *Vnext = NULL, *Vcur = NULL;
+    double *Vnext = NULL, *Vcur = NULL, *tau = NULL, *wnode = NULL;
+    double *scratch = NULL;
+    dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
     size_t nodes;
     int32_t N, k;
@@ -410,12 +454,54 @@ int jdt_solve(const jdt_problem *p, const char *path,
     Vcur = malloc(nodes * sizeof *Vcur);
     feas = malloc((size_t)c.nth);
     c.bmin = malloc((size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin);
-    if (!Vnext || !Vcur || !feas || !c.bmin) {
+    tau = malloc((size_t)c.nu * sizeof *tau);
+    wnode = malloc((size_t)c.nw * sizeof *wnode);
+    sc = malloc((size_t)threads * sizeof *sc);
+    scratch = malloc((size_t)threads * (3u * (size_t)c.nw + (size_t)c.nu) *
+                     sizeof *scratch);
+    if (!Vnext || !Vcur || !feas || !c.bmin || !tau || !wnode || !sc ||
+        !scratch) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values", nodes);
         goto out;
     }
     c.term_feas = feas;
+    {
+        int32_t u, j;
+        int t;
+        for (u = 0; u < c.nu; u++)
+            tau[u] = c.au->min + (double)u * c.hu; /* as node_cost */
+        for (j = 0; j < c.nw; j++)
+            wnode[j] = axis_node(c.aw, c.hw, j);
+        for (t = 0; t < threads; t++) {
+            double *b = scratch + (size_t)t * (3u * (size_t)c.nw + (size_t)c.nu);
+            sc[t].a0 = b;
+            sc[t].q0 = b + c.nw;
+            sc[t].q1 = b + 2 * (size_t)c.nw;
+            sc[t].cost = b + 3 * (size_t)c.nw;
+        }
+        c.wnode = wnode;
+        c.kg.tau = tau;
+        c.kg.thmin = c.ath->min;
+        c.kg.thmax = c.ath->max;
+        c.kg.wmin = c.aw->min;
+        c.kg.wmax = c.aw->max;
+        c.kg.ihth = 1.0 / c.hth;
+        c.kg.ihw = 1.0 / c.hw;
+        c.kg.dt = c.dt;
+        c.kg.half_dt2 = c.half_dt2;
+        c.kg.nth = c.nth;
+        c.kg.nw = c.nw;
+        c.kg.interp = p->interp;
+        c.kg.isa = kern_isa();
+        {
+            /* JDT_KERNEL=portable forces the portable kernel (tests run the
+             * fast path both ways); read once, before any thread starts */
+            const char *e = getenv("JDT_KERNEL");
+            if (e && strcmp(e, "portable") == 0)
+                c.kg.isa = KERN_ISA_PORTABLE;
+        }
+    }
     if ((rc = pf_create(path, p, &w, err)))
         goto out;
 
@@ -430,7 +516,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
 #endif
         for (i = 0; i < c.nth; i++) {
             const size_t off = (size_t)i * (size_t)c.nw;
-            const int f = dp_row(&c, k, i, Vnext, Vcur + off, slab + off);
+#ifdef JDT_HAVE_OPENMP
+            const dp_scratch *mine = &sc[omp_get_thread_num()];
+#else
+            const dp_scratch *mine = &sc[0];
+#endif
+            const int f = dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
             if (k == N - 1)
                 feas[i] = (unsigned char)f;
             nfeas += f;
@@ -486,5 +577,9 @@ out:
     free(Vcur);
     free(feas);
     free(c.bmin);
+    free(tau);
+    free(wnode);
+    free(sc);
+    free(scratch);
     return rc;
 }

@@ -137,6 +137,51 @@ typedef struct task_state {
 void task_state_eval(const task_ctx *c, const task_row *r, double w3,
                      task_state *s);
 
+/* ---- vectorised inner loops (kernel.c) ---- */
+
+/* The grid as the cost kernel sees it. */
+typedef struct kern_grid {
+    const double *tau; /* control values tau3.min + u * step */
+    double thmin, thmax, wmin, wmax;
+    double ihth, ihw; /* 1 / step, as axis_pos rounds them */
+    double dt, half_dt2;
+    int32_t nth, nw;
+    int interp;
+    int isa;          /* KERN_ISA_*, from kern_isa() */
+} kern_grid;
+
+
+
+/* One node: its state, alpha = (tau3 - a0) * inv_a1, and
+ * P(alpha) = q[0] + alpha (q[1] + alpha q[2]). */
+typedef struct kern_node {
+    double th, w, a0, inv_a1, q[3];
+} kern_node;
+
+/* For the n dtheta3 values w3v of one feasible row: a0 and the criterion's
+ * q[0], q[1] (q[2] depends on the row only), bit for bit as
+ * task_state_eval + criterion_quad compute them. */
+void kern_states(const task_ctx *c, const task_row *r, int criterion,
+                 const double *w3v, int32_t n, double *a0v, double *q0v,
+                 double *q1v);
+/* The reference loop over controls [lo, hi] (lo <= hi): out[u] gets
+ * dt P + V_{k+1}(successor), +inf outside the box, bit for bit as dp.c's
+ * node_cost; *best gets their minimum and the result is the lowest u that
+ * reaches it, or -1 (with *best = +inf) if none is finite. */
+int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
+                  int32_t lo, int32_t hi, double *out, double *best);
+
+#define KERN_ISA_PORTABLE 0
+#define KERN_ISA_AVX512 1
+/* The best kernel the running CPU supports (JDT_KERNEL=portable in the
+ * environment is not consulted here; dp.c decides). */
+int kern_isa(void);
+#if defined(JDT_HAVE_AVX512_KERNEL)
+int32_t kern_scan_avx512(const kern_grid *K, const double *V,
+                         const kern_node *nd, int32_t lo, int32_t hi,
+                         double *best);
+#endif
+
 /* ---- problem (problem.c) ---- */
 double problem_terminal_tol(const jdt_problem *p);
 
@@ -182,11 +227,19 @@ static inline double axis_node(const jdt_axis *a, double h, int32_t i)
     return i == a->n - 1 ? a->max : a->min + (double)i * h;
 }
 
+/* Position of x in cells: (x - min) * (1 / h), with the reciprocal rounded
+ * once; every lookup (solver, kernel, trace, tests' oracles) uses this
+ * form, so they agree on every node and cell. */
+static inline double axis_pos(const jdt_axis *a, double h, double x)
+{
+    return (x - a->min) * (1.0 / h);
+}
+
 /* Nearest node index of x in [min, max] (caller guarantees the range, so
  * truncation equals floor after the clamp, without a libm call). */
 static inline int32_t axis_nearest(const jdt_axis *a, double h, double x)
 {
-    int32_t i = (int32_t)((x - a->min) / h + 0.5);
+    int32_t i = (int32_t)(axis_pos(a, h, x) + 0.5);
     if (i > a->n - 1)
         i = a->n - 1;
     if (i < 0)
@@ -198,7 +251,7 @@ static inline int32_t axis_nearest(const jdt_axis *a, double h, double x)
 static inline int32_t axis_cell(const jdt_axis *a, double h, double x,
                                 double *frac)
 {
-    double u = (x - a->min) / h;
+    double u = axis_pos(a, h, x);
     int32_t i = (int32_t)u; /* u >= -tiny: equals floor after the clamp */
     if (i > a->n - 2)
         i = a->n - 2;

@@ -6,6 +6,8 @@ jdt_sources = files(
   'problem.c',
   'lookup.c',
   'dp.c',
+  'kernel.c',
+  'kernel_avx512.c',
   'crc32c.c',
   'policy.c',
   'trace.c',
@@ -14,6 +16,32 @@ jdt_sources = files(
 jdt_c_args = ['-DJDT_BUILDING'] + cc.get_supported_arguments('-ffp-contract=off')
 if omp_dep.found()
   jdt_c_args += '-DJDT_HAVE_OPENMP'
+endif
+# Runtime dispatch of the inner loops (AVX-512 / AVX2 / baseline) where
+# the compiler and loader support function multi-versioning; portable C
+# otherwise.
+if get_option('simd').allowed() and host_machine.cpu_family() == 'x86_64'
+  have_clones = cc.links('''
+    __attribute__((target_clones("avx512f", "avx2", "default")))
+    double f(const double *x, int n) { double s = 0; for (int i = 0; i < n; i++) s += x[i]; return s; }
+    int main(void) { double x[4] = {1, 2, 3, 4}; return f(x, 4) == 10 ? 0 : 1; }
+    ''', name: 'target_clones (runtime SIMD dispatch)')
+  have_avx512 = cc.compiles('''
+    #include <immintrin.h>
+    __attribute__((target("avx512f,avx2")))
+    double f(const double *v, __m256i o) {
+      return _mm512_reduce_min_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, o, v, 8));
+    }
+    int g(void) { __builtin_cpu_init(); return __builtin_cpu_supports("avx512f"); }
+    ''', name: 'AVX-512 intrinsics with the target attribute')
+  if have_avx512
+    jdt_c_args += '-DJDT_HAVE_AVX512_KERNEL'
+  endif
+  if have_clones
+    jdt_c_args += '-DJDT_HAVE_TARGET_CLONES'
+  elif get_option('simd').enabled()
+    error('simd=enabled but the compiler cannot build target_clones')
+  endif
 endif
 
 libjdt = both_libraries('jdt', jdt_sources,

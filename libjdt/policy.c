@@ -273,9 +273,7 @@ struct pf_writer {
     char *path, *tmp, *dir;
     pf_meta m;
     uint32_t *crc;
-    void *win;
-    size_t win_len;
-    size_t win_skip;
+    int16_t *slab; /* the stage being filled */
     long page;
 };
 
@@ -434,33 +432,33 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
 
 int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
 {
-    const uint64_t off = w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
-    const uint64_t start = off / (uint64_t)w->page * (uint64_t)w->page;
-    w->win_skip = (size_t)(off - start);
-    w->win_len = w->win_skip + (size_t)w->m.L.slab_bytes;
-    w->win = mmap(NULL, w->win_len, PROT_READ | PROT_WRITE, MAP_SHARED, w->fd,
-                  (off_t)start);
-    if (w->win == MAP_FAILED) {
-        w->win = NULL;
-        *rc = io_err(err, JDT_E_IO, "cannot map a stage of", w->tmp, errno);
-        return NULL;
+    (void)k;
+    if (!w->slab) {
+        w->slab = malloc((size_t)w->m.L.slab_bytes);
+        if (!w->slab) {
+            *rc = err_set(err, JDT_E_NOMEM,
+                          "cannot allocate a %llu-byte stage slab",
+                          (unsigned long long)w->m.L.slab_bytes);
+            return NULL;
+        }
     }
     *rc = 0;
-    return (int16_t *)(void *)((unsigned char *)w->win + w->win_skip);
+    return w->slab;
 }
 
+/* The slab goes to the file with pwrite from one reused buffer: its pages
+ * never become part of this process (no mapping of the file while it is
+ * written), and the page cache writes them back and lets them go. */
 int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err)
 {
-    int rc = 0;
-    w->crc[k] = crc32c(0, (unsigned char *)w->win + w->win_skip,
-                       (size_t)w->m.L.slab_bytes);
-    if (msync(w->win, w->win_len, MS_ASYNC))
-        rc = io_err(err, JDT_E_IO, "cannot write back a stage of", w->tmp,
-                    errno);
-    munmap(w->win, w->win_len);
-    w->win = NULL;
+    const uint64_t off = w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
+    int rc;
+    w->crc[k] = crc32c(0, w->slab, (size_t)w->m.L.slab_bytes);
+    if ((rc = write_all(w->fd, w->slab, (size_t)w->m.L.slab_bytes, off,
+                        w->tmp, err)))
+        return rc;
     w->m.completed++;
-    return rc;
+    return JDT_OK;
 }
 
 static int sync_dir(const char *dir, jdt_error *err)
@@ -526,8 +524,7 @@ void pf_abort(pf_writer *w)
 {
     if (!w)
         return;
-    if (w->win)
-        munmap(w->win, w->win_len);
+    free(w->slab);
     if (w->fd >= 0)
         close(w->fd);
     if (w->tmp && w->tmp[0])

@@ -126,6 +126,12 @@ int jdt_problem_validate(const jdt_problem *p, jdt_error *err)
         const uint64_t S = (uint64_t)g->stages;
         int over;
         nodes = (uint64_t)g->theta3.n * (uint64_t)g->dtheta3.n; /* < 2^62 */
+        if (nodes > (uint64_t)INT32_MAX) /* node indices are int32 */
+            return err_set(err, JDT_E_GRID_OVERFLOW,
+                           "grid = %ld x %ld nodes a stage: at most %ld "
+                           "(2^31 - 1) fit the solver's node index",
+                           (long)g->theta3.n, (long)g->dtheta3.n,
+                           (long)INT32_MAX);
         over = nodes > (limit - 65536u) / 10u ||
                S > (limit - 65536u - nodes * 8u) / (nodes * 2u + 4u);
         total = over ? 0 : nodes * S;

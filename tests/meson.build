@@ -12,5 +12,14 @@ foreach t : [
   test(t[0], exe, suite: t[1], env: test_env, timeout: 600)
 endforeach
 
+# White-box: the kernels against the rule they implement (static library,
+# private header).
+kernel_exe = executable('test-kernel', 'test-kernel.c',
+  include_directories: [inc, include_directories('../libjdt')],
+  c_args: jdt_c_args,
+  link_with: libjdt.get_static_lib(),
+  dependencies: [check_dep, m_dep, omp_dep])
+test('test-kernel', kernel_exe, suite: 'kernel', env: test_env, timeout: 600)
+
 test('test-tools', find_program('test-tools.sh'),
   args: [jdt_solve_exe, jdt_trace_exe], suite: 'tools', timeout: 300)

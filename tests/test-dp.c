@@ -56,13 +56,13 @@ static int feasible(const oracle *o, int k, double th, jdt_resolved *r)
 
 static int nearest(const jdt_axis *a, double h, double x)
 {
-    int i = (int)floor((x - a->min) / h + 0.5);
+    int i = (int)floor((x - a->min) * (1.0 / h) + 0.5);
     return i > a->n - 1 ? a->n - 1 : i < 0 ? 0 : i;
 }
 
 static int cell(const jdt_axis *a, double h, double x, double *fr)
 {
-    double u = (x - a->min) / h;
+    double u = (x - a->min) * (1.0 / h);
     int i = (int)floor(u);
     if (i > a->n - 2)
         i = a->n - 2;
@@ -414,7 +414,7 @@ static void fast_vs_reference(int interp, int n)
         char pa[300], pb[300];
         unsigned char *a = NULL, *b = NULL;
         long la, lb;
-        int ra, rb;
+        int ra, rb, kern;
         random_problem(&p, interp, m % 2 ? JDT_CRITERION_P2 : JDT_CRITERION_P1);
         /* finer than the exhaustive-search problems: more nodes and
          * controls, so that pruning has something to prune */
@@ -446,21 +446,30 @@ static void fast_vs_reference(int interp, int n)
         snprintf(pa, sizeof pa, "%s/fast.jdtp", tmpdir);
         snprintf(pb, sizeof pb, "%s/ref.jdtp", tmpdir);
         jdt_solve_options_init(&o);
-        o.method = JDT_SOLVE_FAST;
-        ra = jdt_solve(&p, pa, &o, NULL, &e);
         o.method = JDT_SOLVE_REFERENCE;
         rb = jdt_solve(&p, pb, &o, NULL, &e);
-        ck_assert_int_eq(ra, rb);
-        if (ra == JDT_OK) {
-            solved++;
-            ck_assert_int_eq(read_file(pa, &a, &la), 0);
-            ck_assert_int_eq(read_file(pb, &b, &lb), 0);
-            ck_assert_int_eq(la, lb);
-            ck_assert_msg(memcmp(a, b, (size_t)la) == 0,
-                          "problem %d (%s): fast and reference files differ", m,
-                          interp ? "bilinear" : "nearest");
-            free(a);
-            free(b);
+        /* the fast path with the CPU's best kernel, then with the portable
+         * one: both must write the reference's bytes */
+        for (kern = 0; kern < 2; kern++) {
+            if (kern)
+                setenv("JDT_KERNEL", "portable", 1);
+            o.method = JDT_SOLVE_FAST;
+            ra = jdt_solve(&p, pa, &o, NULL, &e);
+            unsetenv("JDT_KERNEL");
+            ck_assert_int_eq(ra, rb);
+            if (ra == JDT_OK) {
+                solved += kern == 0;
+                ck_assert_int_eq(read_file(pa, &a, &la), 0);
+                ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+                ck_assert_int_eq(la, lb);
+                ck_assert_msg(memcmp(a, b, (size_t)la) == 0,
+                              "problem %d (%s, %s kernel): fast and reference "
+                              "files differ",
+                              m, interp ? "bilinear" : "nearest",
+                              kern ? "portable" : "best");
+                free(a);
+                free(b);
+            }
         }
         unlink(pa);
         unlink(pb);
@@ -483,6 +492,7 @@ START_TEST(fast_equals_reference_paper_rows)
     for (interp = 0; interp < 2; interp++) {
         jdt_problem p;
         jdt_solve_options o;
+        int kern;
         char pa[300], pb[300];
         unsigned char *a, *b;
         long la, lb;
@@ -494,14 +504,20 @@ START_TEST(fast_equals_reference_paper_rows)
         snprintf(pa, sizeof pa, "%s/pf.jdtp", tmpdir);
         snprintf(pb, sizeof pb, "%s/pr.jdtp", tmpdir);
         jdt_solve_options_init(&o);
-        ck_assert_int_eq(jdt_solve(&p, pa, &o, NULL, NULL), JDT_OK);
         o.method = JDT_SOLVE_REFERENCE;
         ck_assert_int_eq(jdt_solve(&p, pb, &o, NULL, NULL), JDT_OK);
-        ck_assert_int_eq(read_file(pa, &a, &la), 0);
-        ck_assert_int_eq(read_file(pb, &b, &lb), 0);
-        ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
-        free(a);
-        free(b);
+        for (kern = 0; kern < 2; kern++) {
+            if (kern)
+                setenv("JDT_KERNEL", "portable", 1);
+            o.method = JDT_SOLVE_FAST;
+            ck_assert_int_eq(jdt_solve(&p, pa, &o, NULL, NULL), JDT_OK);
+            unsetenv("JDT_KERNEL");
+            ck_assert_int_eq(read_file(pa, &a, &la), 0);
+            ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+            ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
+            free(a);
+            free(b);
+        }
         unlink(pa);
         unlink(pb);
     }

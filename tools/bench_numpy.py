@@ -129,11 +129,11 @@ def solve_nearest(p: dict) -> tuple[np.ndarray, np.ndarray]:
             th2 = th[:, None, None] + W[:, :, None] * dt + alpha * half_dt2
             w2 = W[:, :, None] + alpha * dt
             inbox = (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) & (w2 <= wmax)
-            i2 = np.clip(((np.clip(th2, thmin, thmax) - thmin) / hth + 0.5).astype(np.int64), 0, nth - 1)
+            i2 = np.clip(((np.clip(th2, thmin, thmax) - thmin) * (1.0 / hth) + 0.5).astype(np.int64), 0, nth - 1)
             if k == N - 2:
                 Vs = np.where((np.abs(w2) <= tol) & feasT[i2], 0.0, np.inf)
             else:
-                j2 = np.clip(((np.clip(w2, wmin, wmax) - wmin) / hw + 0.5).astype(np.int64), 0, nw - 1)
+                j2 = np.clip(((np.clip(w2, wmin, wmax) - wmin) * (1.0 / hw) + 0.5).astype(np.int64), 0, nw - 1)
                 Vs = Vnext[i2, j2]
             cost = np.where(inbox, dt * P + Vs, np.inf)
             best_u = np.argmin(cost, axis=2)

@@ -1,0 +1,203 @@
+/*
+ * kernel.c - the solver's inner loops, written for the vectoriser.
+ *
+ * Invariants:
+ *  - Every value is the same C expression, in the same order, as the
+ *    scalar reference (dp.c node_cost, task.c task_state_eval,
+ *    internal.h lookup_cost); with FP contraction off, IEEE arithmetic gives
+ *    the same bits in a vector lane as in a scalar register, so the
+ *    reference and fast paths write byte-identical policies on any ISA.
+ *  - The loops have no calls and no early exits: branches are selects, and
+ *    out-of-box lanes are clamped into the grid before their (discarded)
+ *    table read, so no lane converts an out-of-range double or reads out
+ *    of bounds.
+ *  - On x86-64 with GCC or Clang each kernel is compiled for AVX-512, AVX2
+ *    and the baseline ISA, and the loader picks one for the running CPU
+ *    (target_clones); elsewhere it is portable C.
+ */
+#include "internal.h"
+
+#if defined(JDT_HAVE_TARGET_CLONES)
+#define KERN_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define KERN_CLONES
+#endif
+
+KERN_CLONES
+void kern_states(const task_ctx *c, const task_row *r, int criterion,
+                 const double *restrict w3v, int32_t n, double *restrict a0v,
+                 double *restrict q0v, double *restrict q1v)
+{
+    const arm_coef *k = &c->arm;
+    const double l0 = k->l[0], l1 = k->l[1], l2 = k->l[2];
+    const double c0 = r->cphi[0], c1 = r->cphi[1], c2 = r->cphi[2];
+    const double s0 = r->sphi[0], s1 = r->sphi[1], s2 = r->sphi[2];
+    const double v00 = r->v0[0], v01 = r->v0[1], f0 = r->f[0], f1 = r->f[1];
+    const double xdd0 = r->xdd[0], xdd1 = r->xdd[1];
+    const double J0 = r->Jinv[0], J1 = r->Jinv[1], J2 = r->Jinv[2],
+                 J3 = r->Jinv[3];
+    const double As2 = k->A * r->s2, Bs23 = k->B * r->s23, Cs3 = k->C * r->s3;
+    const double D11 = r->D.D11, D12 = r->D.D12, D13 = r->D.D13,
+                 D22 = r->D.D22, D23 = r->D.D23;
+    const double d1 = k->d1, d2 = k->d2;
+    const int p1 = criterion == JDT_CRITERION_P1;
+    const double e0 = p1 ? r->taud1[0] : r->tau1[0];
+    const double e1 = p1 ? r->taud1[1] : r->tau1[1];
+    const double e2 = p1 ? r->taud1[2] : r->tau1[2];
+    int32_t j;
+    for (j = 0; j < n; j++) {
+        const double w3 = w3v[j];
+        /* task_state_eval */
+        const double dth0 = v00 + f0 * w3;
+        const double dth1 = v01 + f1 * w3;
+        const double wa = dth0, wb = wa + dth1, wc = wb + w3;
+        const double q0 = wa * wa * l0, q1 = wb * wb * l1, q2 = wc * wc * l2;
+        const double jx = ((0.0 - q0 * c0) - q1 * c1) - q2 * c2;
+        const double jy = ((0.0 - q0 * s0) - q1 * s1) - q2 * s2;
+        const double ax = xdd0 - jx, ay = xdd1 - jy;
+        const double dd0 = J0 * ax + J1 * ay;
+        const double dd1 = J2 * ax + J3 * ay;
+        /* arm_bias_eval(s2, s3, s23, dth0, dth1, w3) */
+        const double w12 = dth0 + dth1;
+        const double c3term = Cs3 * w3 * (2.0 * w12 + w3);
+        const double h0 = -As2 * dth1 * (dth0 + w12) -
+                          Bs23 * (dth1 + w3) * (dth0 + w12 + w3) - c3term;
+        const double h1 = (As2 + Bs23) * dth0 * dth0 - c3term;
+        const double h2 = Bs23 * dth0 * dth0 + Cs3 * w12 * w12;
+        /* arm_mul(D, (dd0, dd1, 0)) + h */
+        const double t0 = (D11 * dd0 + D12 * dd1 + D13 * 0.0) + h0;
+        const double t1 = (D12 * dd0 + D22 * dd1 + D23 * 0.0) + h1;
+        const double t2 = (D13 * dd0 + D23 * dd1 + r->D.D33 * 0.0) + h2;
+        const double g0 = p1 ? t0 - d1 * dd0 : t0;
+        const double g1 = p1 ? t1 - d2 * dd1 : t1;
+        const double g2 = t2;
+        a0v[j] = t2;
+        /* criterion_quad */
+        q0v[j] = g0 * g0 + g1 * g1 + g2 * g2;
+        q1v[j] = 2.0 * (g0 * e0 + g1 * e1 + g2 * e2);
+    }
+}
+
+KERN_CLONES
+static void costs(const kern_grid *K, const double *restrict V,
+                  const kern_node *nd, int32_t lo, int32_t hi,
+                  double *restrict out)
+{
+    const double *restrict tau = K->tau;
+    const double thmin = K->thmin, thmax = K->thmax, wmin = K->wmin,
+                 wmax = K->wmax, ihth = K->ihth, ihw = K->ihw, dt = K->dt,
+                 h2 = K->half_dt2;
+    const int32_t nth1 = K->nth - 1, nw1 = K->nw - 1;
+    const int32_t nw = K->nw; /* nodes a stage < 2^31 (problem.c) */
+    const double thw = nd->th + nd->w * dt, w = nd->w, a0 = nd->a0,
+                 ia1 = nd->inv_a1, q0 = nd->q[0], q1 = nd->q[1],
+                 q2 = nd->q[2];
+    int32_t u;
+    if (K->interp == JDT_INTERP_NEAREST) {
+        for (u = lo; u <= hi; u++) {
+            const double alpha = (tau[u] - a0) * ia1;
+            const double P = q0 + alpha * (q1 + alpha * q2);
+            const double th2 = thw + alpha * h2;
+            const double w2 = w + alpha * dt;
+            const int in = (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) &
+                           (w2 <= wmax);
+            const double xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
+            const double yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
+            int32_t i = (int32_t)((xc - thmin) * ihth + 0.5);
+            int32_t j = (int32_t)((yc - wmin) * ihw + 0.5);
+            double v;
+            i = i > nth1 ? nth1 : i;
+            j = j > nw1 ? nw1 : j;
+            v = V[i * nw + j];
+            out[u] = in ? dt * P + v : INFINITY;
+        }
+    } else {
+        const int32_t nth2 = K->nth - 2, nw2 = K->nw - 2;
+        for (u = lo; u <= hi; u++) {
+            const double alpha = (tau[u] - a0) * ia1;
+            const double P = q0 + alpha * (q1 + alpha * q2);
+            const double th2 = thw + alpha * h2;
+            const double w2 = w + alpha * dt;
+            const int in = (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) &
+                           (w2 <= wmax);
+            const double xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
+            const double yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
+            const double ux = (xc - thmin) * ihth, uy = (yc - wmin) * ihw;
+            int32_t i = (int32_t)ux, j = (int32_t)uy;
+            int32_t o;
+            double fx, fy, a, b, r00, r01, r10, r11, v;
+            i = i > nth2 ? nth2 : i;
+            j = j > nw2 ? nw2 : j;
+            fx = ux - (double)i;
+            fy = uy - (double)j;
+            fx = fx < 0.0 ? 0.0 : fx > 1.0 ? 1.0 : fx;
+            fy = fy < 0.0 ? 0.0 : fy > 1.0 ? 1.0 : fy;
+            o = i * nw + j;
+            r00 = V[o];
+            r01 = V[o + 1];
+            r10 = V[o + nw];
+            r11 = V[o + nw + 1];
+            /* lookup_blend as selects */
+            a = (1.0 - fy) * r00 + fy * r01;
+            a = fy >= 1.0 ? r01 : a;
+            a = fy <= 0.0 ? r00 : a;
+            b = (1.0 - fy) * r10 + fy * r11;
+            b = fy >= 1.0 ? r11 : b;
+            b = fy <= 0.0 ? r10 : b;
+            v = (1.0 - fx) * a + fx * b;
+            v = fx >= 1.0 ? b : v;
+            v = fx <= 0.0 ? a : v;
+            out[u] = in ? dt * P + v : INFINITY;
+        }
+    }
+}
+
+/* The first lowest of x[0..n): the minimum is exact in any order (no
+ * NaN reaches here), so it is taken lane-wise, then the first index
+ * holding it; -1 if every value is +inf. */
+KERN_CLONES
+static int32_t first_min(const double *restrict x, int32_t n, double *best)
+{
+    double m[8] = {INFINITY, INFINITY, INFINITY, INFINITY,
+                   INFINITY, INFINITY, INFINITY, INFINITY};
+    double b;
+    int32_t u, l;
+    for (u = 0; u + 8 <= n; u += 8)
+        for (l = 0; l < 8; l++)
+            m[l] = x[u + l] < m[l] ? x[u + l] : m[l];
+    for (; u < n; u++)
+        m[0] = x[u] < m[0] ? x[u] : m[0];
+    b = m[0];
+    for (l = 1; l < 8; l++)
+        b = m[l] < b ? m[l] : b;
+    *best = b;
+    if (!(b < INFINITY))
+        return -1;
+    for (u = 0; u < n; u++)
+        if (x[u] == b)
+            return u;
+    return -1; /* unreachable */
+}
+
+int kern_isa(void)
+{
+#if defined(JDT_HAVE_AVX512_KERNEL)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2"))
+        return KERN_ISA_AVX512;
+#endif
+    return KERN_ISA_PORTABLE;
+}
+
+int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
+                  int32_t lo, int32_t hi, double *out, double *best)
+{
+    int32_t u;
+#if defined(JDT_HAVE_AVX512_KERNEL)
+    if (K->isa == KERN_ISA_AVX512)
+        return kern_scan_avx512(K, V, nd, lo, hi, best);
+#endif
+    costs(K, V, nd, lo, hi, out);
+    u = first_min(out + lo, hi - lo + 1, best);
+    return u < 0 ? -1 : lo + u;
+}

@@ -1,0 +1,162 @@
+/*
+ * test-kernel.c - white-box check of the solver's control-scan kernels.
+ *
+ * kern_scan (every ISA this CPU runs) is compared with a plain scalar loop
+ * written here from the documented rule: cost(u) = dt P(alpha_u) +
+ * V(successor), +inf outside the box, the lowest u of the minimum wins.
+ * The tables are built to tie: V takes few distinct values and P is often
+ * constant (q1 = q2 = 0), so many controls share the minimum exactly, and
+ * the intervals have every length mod 8 (masked tails).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <check.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static unsigned long long rng = 0x9e3779b97f4a7c15ull;
+static double urand(double a, double b)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return a + (b - a) * (double)(rng >> 11) / 9007199254740992.0;
+}
+
+static double blend(double a, double b, double fr)
+{
+    if (fr <= 0.0)
+        return a;
+    if (fr >= 1.0)
+        return b;
+    return (1.0 - fr) * a + fr * b;
+}
+
+/* The rule, scalar and branchy, independent of kernel.c's loops. */
+static int32_t oracle(const kern_grid *K, const double *V, const kern_node *n,
+                      int32_t lo, int32_t hi, double *best)
+{
+    int32_t u, arg = -1;
+    *best = INFINITY;
+    for (u = lo; u <= hi; u++) {
+        const double alpha = (K->tau[u] - n->a0) * n->inv_a1;
+        const double P = n->q[0] + alpha * (n->q[1] + alpha * n->q[2]);
+        const double th = n->th + n->w * K->dt + alpha * K->half_dt2;
+        const double w = n->w + alpha * K->dt;
+        double v, c;
+        if (!(th >= K->thmin && th <= K->thmax && w >= K->wmin && w <= K->wmax))
+            continue;
+        if (K->interp == JDT_INTERP_NEAREST) {
+            int32_t i = (int32_t)((th - K->thmin) * K->ihth + 0.5);
+            int32_t j = (int32_t)((w - K->wmin) * K->ihw + 0.5);
+            if (i > K->nth - 1)
+                i = K->nth - 1;
+            if (j > K->nw - 1)
+                j = K->nw - 1;
+            v = V[i * K->nw + j];
+        } else {
+            const double x = (th - K->thmin) * K->ihth, y = (w - K->wmin) * K->ihw;
+            int32_t i = (int32_t)x, j = (int32_t)y;
+            double fx, fy;
+            if (i > K->nth - 2)
+                i = K->nth - 2;
+            if (j > K->nw - 2)
+                j = K->nw - 2;
+            fx = x - i;
+            fy = y - j;
+            fx = fx < 0 ? 0 : fx > 1 ? 1 : fx;
+            fy = fy < 0 ? 0 : fy > 1 ? 1 : fy;
+            v = blend(blend(V[i * K->nw + j], V[i * K->nw + j + 1], fy),
+                      blend(V[(i + 1) * K->nw + j], V[(i + 1) * K->nw + j + 1], fy),
+                      fx);
+        }
+        c = K->dt * P + v;
+        if (c < *best) {
+            *best = c;
+            arg = u;
+        }
+    }
+    return arg;
+}
+
+START_TEST(scan_matches_rule)
+{
+    enum { NTH = 23, NW = 17, NU = 61 };
+    static double V[NTH * NW], tau[NU], out[NU];
+    int isa, round, ties = 0, checked = 0;
+    for (round = 0; round < 4000; round++) {
+        kern_grid K;
+        kern_node n;
+        int32_t lo, hi, u, a, b;
+        double ba, bb;
+        const int levels = 1 + (int)urand(0, 4);
+        for (u = 0; u < NTH * NW; u++) /* few values, some +inf */
+            V[u] = urand(0, 1) < 0.1 ? INFINITY : (double)(int)urand(0, levels);
+        K.thmin = -1.0;
+        K.thmax = 1.0;
+        K.wmin = -2.0;
+        K.wmax = 2.0;
+        K.ihth = 1.0 / ((K.thmax - K.thmin) / (NTH - 1));
+        K.ihw = 1.0 / ((K.wmax - K.wmin) / (NW - 1));
+        K.dt = urand(0.01, 0.2);
+        K.half_dt2 = 0.5 * K.dt * K.dt;
+        K.nth = NTH;
+        K.nw = NW;
+        K.interp = round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        for (u = 0; u < NU; u++)
+            tau[u] = -10.0 + (double)u * (20.0 / (NU - 1));
+        K.tau = tau;
+        n.th = urand(-1.0, 1.0);
+        n.w = urand(-2.0, 2.0);
+        n.a0 = urand(-3, 3);
+        n.inv_a1 = 1.0 / (urand(0, 1) < 0.5 ? urand(0.05, 1) : -urand(0.05, 1));
+        n.q[0] = urand(0, 5);
+        if (urand(0, 1) < 0.5) {
+            n.q[1] = n.q[2] = 0.0; /* P constant: ties everywhere */
+        } else {
+            n.q[2] = urand(0.01, 2);
+            n.q[1] = urand(-2, 2);
+        }
+        lo = (int32_t)urand(0, NU);
+        hi = lo + (int32_t)urand(0, NU - lo);
+        if (hi > NU - 1)
+            hi = NU - 1;
+        b = oracle(&K, V, &n, lo, hi, &bb);
+        for (isa = 0; isa < 2; isa++) {
+            K.isa = isa ? kern_isa() : KERN_ISA_PORTABLE;
+            a = kern_scan(&K, V, &n, lo, hi, out, &ba);
+            ck_assert_msg(a == b, "round %d isa %d: index %d, rule %d", round,
+                          K.isa, a, b);
+            ck_assert_msg(memcmp(&ba, &bb, sizeof ba) == 0,
+                          "round %d isa %d: cost %.17g, rule %.17g", round,
+                          K.isa, ba, bb);
+            checked++;
+        }
+        if (b >= 0) {
+            for (u = b + 1; u <= hi; u++) /* was the minimum shared? */
+                if (oracle(&K, V, &n, u, u, &ba) >= 0 && ba == bb) {
+                    ties++;
+                    break;
+                }
+        }
+    }
+    fprintf(stderr, "kernel: %d scans checked (this CPU's best kernel: %s), "
+                    "%d with a tied minimum\n",
+            checked, kern_isa() == KERN_ISA_AVX512 ? "AVX-512" : "portable",
+            ties);
+    ck_assert_int_gt(ties, 200);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("kernel");
+    TCase *tc = tcase_create("scan");
+    tcase_add_test(tc, scan_matches_rule);
+    suite_add_tcase(s, tc);
+    return test_run(s);
+}
