@@ -399,9 +399,10 @@ int jdt_solve(const jdt_problem *p, const char *path,
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
-    size_t nodes;
+    size_t nodes, vbytes, bbytes, mbytes = 0;
+    void *map = NULL;
     int32_t N, k;
-    int rc, threads;
+    int rc, threads, vmap = 0;
 
     if ((rc = jdt_problem_validate(p, err)))
         return rc;
@@ -450,17 +451,34 @@ int jdt_solve(const jdt_problem *p, const char *path,
     c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
     nodes = (size_t)c.nth * (size_t)c.nw;
 
-    Vnext = malloc(nodes * sizeof *Vnext);
-    Vcur = malloc(nodes * sizeof *Vcur);
+    vbytes = 2 * nodes * sizeof *Vnext;
+    {
+        /* JDT_SCRATCH_MIN=BYTES moves the threshold (tests) */
+        const char *e = getenv("JDT_SCRATCH_MIN");
+        size_t lim = PF_SCRATCH_MIN;
+        if (e && *e) {
+            char *end;
+            const unsigned long long v = strtoull(e, &end, 10);
+            if (*end == '\0')
+                lim = (size_t)v;
+        }
+        vmap = vbytes >= lim;
+    }
+    if (!vmap) {
+        Vnext = malloc(nodes * sizeof *Vnext);
+        Vcur = malloc(nodes * sizeof *Vcur);
+    } /* else mapped from a scratch file once the writer exists */
     feas = malloc((size_t)c.nth);
-    c.bmin = malloc((size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin);
+    bbytes = (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin;
+    if (!vmap)
+        c.bmin = malloc(bbytes);
     tau = malloc((size_t)c.nu * sizeof *tau);
     wnode = malloc((size_t)c.nw * sizeof *wnode);
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = malloc((size_t)threads * (3u * (size_t)c.nw + (size_t)c.nu) *
                      sizeof *scratch);
-    if (!Vnext || !Vcur || !feas || !c.bmin || !tau || !wnode || !sc ||
-        !scratch) {
+    if ((!vmap && (!Vnext || !Vcur || !c.bmin)) || !feas || !tau || !wnode ||
+        !sc || !scratch) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values", nodes);
         goto out;
@@ -504,6 +522,20 @@ int jdt_solve(const jdt_problem *p, const char *path,
     }
     if ((rc = pf_create(path, p, &w, err)))
         goto out;
+    if (vmap) {
+        /* large grids: the two cost-to-go stages, the block minima and the
+         * stage slab live in file-backed pages, so anonymous memory stays
+         * small whatever the grid */
+        const size_t sbytes = (nodes * 2u + 63u) / 64u * 64u;
+        mbytes = vbytes + sbytes + bbytes;
+        map = pf_scratch_map(w, mbytes, err, &rc);
+        if (!map)
+            goto out;
+        Vnext = (double *)map;
+        Vcur = Vnext + nodes;
+        pf_use_slab(w, (int16_t *)(void *)((unsigned char *)map + vbytes));
+        c.bmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes);
+    }
 
     for (k = N - 1; k >= 0; k--) {
         int16_t *slab = pf_stage_begin(w, k, err, &rc);
@@ -542,8 +574,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
             Vnext = Vcur;
             Vcur = tmp;
         }
-        if (c.fast && k - 1 < N - 2)
-            build_block_min(&c, Vnext, threads);
+        if (c.fast && k - 1 < N - 2 && c.kg.isa != KERN_ISA_AVX512)
+            build_block_min(&c, Vnext, threads); /* only node_fast's bound */
         if (o.progress && o.progress(o.userdata, N - k, N)) {
             rc = err_set(err, JDT_E_CANCELLED,
                          "solve cancelled by the progress callback after %ld of "
@@ -573,10 +605,14 @@ int jdt_solve(const jdt_problem *p, const char *path,
 out:
     if (w)
         pf_abort(w);
-    free(Vnext);
-    free(Vcur);
+    if (vmap) {
+        pf_scratch_unmap(map, mbytes);
+    } else {
+        free(Vnext);
+        free(Vcur);
+        free(c.bmin);
+    }
     free(feas);
-    free(c.bmin);
     free(tau);
     free(wnode);
     free(sc);

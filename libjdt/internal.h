@@ -198,6 +198,14 @@ int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err);
 int pf_commit(pf_writer *w, const double *cost0, double cost_start,
               jdt_error *err);
 void pf_abort(pf_writer *w);
+/* `bytes` of zeroed shared memory backed by an unlinked file beside the
+ * policy (for cost-to-go tables larger than PF_SCRATCH_MIN). */
+#define PF_SCRATCH_MIN ((size_t)32 << 20)
+void *pf_scratch_map(pf_writer *w, size_t bytes, jdt_error *err, int *rc);
+void pf_scratch_unmap(void *map, size_t bytes);
+/* Fill stages in buf (slab_bytes, owned by the caller) instead of a
+ * buffer of the writer's own. */
+void pf_use_slab(pf_writer *w, int16_t *buf);
 
 /* Private view of an open policy used by trace.c. */
 struct jdt_policy {

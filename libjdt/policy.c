@@ -274,6 +274,7 @@ struct pf_writer {
     pf_meta m;
     uint32_t *crc;
     int16_t *slab; /* the stage being filled */
+    int own_slab;  /* slab is ours to free */
     long page;
 };
 
@@ -434,6 +435,7 @@ int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
 {
     (void)k;
     if (!w->slab) {
+        w->own_slab = 1;
         w->slab = malloc((size_t)w->m.L.slab_bytes);
         if (!w->slab) {
             *rc = err_set(err, JDT_E_NOMEM,
@@ -459,6 +461,70 @@ int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err)
         return rc;
     w->m.completed++;
     return JDT_OK;
+}
+
+/* Scratch memory for the solver that lives in a file beside the policy,
+ * mapped shared: its pages are the page cache's, which can write them
+ * out, not anonymous memory.  The file is unlinked as soon as it is open,
+ * so it cannot outlive the process; its blocks are reserved first, so a
+ * full disk fails here rather than as SIGBUS later. */
+void *pf_scratch_map(pf_writer *w, size_t bytes, jdt_error *err, int *rc)
+{
+    const size_t n = strlen(w->tmp) + 16;
+    char *name = malloc(n);
+    void *map;
+    int fd, e;
+    if (!name) {
+        *rc = err_set(err, JDT_E_NOMEM, "out of memory");
+        return NULL;
+    }
+    snprintf(name, n, "%s.v", w->tmp);
+    fd = open(name, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0) {
+        *rc = io_err(err, JDT_E_CREATE, "cannot create scratch file", name,
+                     errno);
+        free(name);
+        return NULL;
+    }
+    unlink(name);
+    e = posix_fallocate(fd, 0, (off_t)bytes);
+    if (e == EINVAL || e == EOPNOTSUPP)
+        e = zero_fill(fd, bytes);
+    if (e) {
+        char b[128];
+        *rc = err_set(err, e == ENOSPC || e == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
+                      "cannot reserve %zu bytes of cost-to-go scratch beside "
+                      "\"%s\": %s",
+                      bytes, w->path, errno_text(e, b, sizeof b));
+        close(fd);
+        free(name);
+        return NULL;
+    }
+    map = mmap(NULL, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+    e = errno;
+    close(fd); /* the mapping keeps the file */
+    if (map == MAP_FAILED) {
+        *rc = io_err(err, JDT_E_IO, "cannot map scratch file", name, e);
+        free(name);
+        return NULL;
+    }
+    free(name);
+    *rc = 0;
+    return map;
+}
+
+void pf_use_slab(pf_writer *w, int16_t *buf)
+{
+    if (w->own_slab)
+        free(w->slab);
+    w->own_slab = 0;
+    w->slab = buf;
+}
+
+void pf_scratch_unmap(void *map, size_t bytes)
+{
+    if (map)
+        munmap(map, bytes);
 }
 
 static int sync_dir(const char *dir, jdt_error *err)
@@ -524,7 +590,8 @@ void pf_abort(pf_writer *w)
 {
     if (!w)
         return;
-    free(w->slab);
+    if (w->own_slab)
+        free(w->slab);
     if (w->fd >= 0)
         close(w->fd);
     if (w->tmp && w->tmp[0])

@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <unistd.h>
 
 #include "testutil.h"
@@ -362,6 +363,45 @@ static int read_file(const char *path, unsigned char **buf, long *len)
     return 0;
 }
 
+/* Cost-to-go tables in a file-backed scratch mapping (the large-grid
+ * path) give the same bytes as in memory, and leave no file behind. */
+START_TEST(scratch_mapping_same_bytes)
+{
+    jdt_problem p;
+    char pa[300], pb[300];
+    unsigned char *a, *b;
+    long la, lb;
+    DIR *d;
+    struct dirent *de;
+    int files = 0;
+    jdt_problem_preset(&p, "paper", NULL);
+    p.grid.theta3.n = 741;
+    p.grid.stages = 12;
+    p.terminal_tol = 1.0;
+    snprintf(pa, sizeof pa, "%s/mem.jdtp", tmpdir);
+    snprintf(pb, sizeof pb, "%s/map.jdtp", tmpdir);
+    unsetenv("JDT_SCRATCH_MIN");
+    ck_assert_int_eq(jdt_solve(&p, pa, NULL, NULL, NULL), JDT_OK);
+    setenv("JDT_SCRATCH_MIN", "1", 1);
+    ck_assert_int_eq(jdt_solve(&p, pb, NULL, NULL, NULL), JDT_OK);
+    unsetenv("JDT_SCRATCH_MIN");
+    ck_assert_int_eq(read_file(pa, &a, &la), 0);
+    ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+    ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
+    free(a);
+    free(b);
+    d = opendir(tmpdir);
+    ck_assert_ptr_nonnull(d);
+    while ((de = readdir(d)))
+        files += de->d_name[0] != '.' || (strcmp(de->d_name, ".") &&
+                                          strcmp(de->d_name, ".."));
+    closedir(d);
+    ck_assert_int_eq(files, 2); /* the two policies, no scratch left */
+    unlink(pa);
+    unlink(pb);
+}
+END_TEST
+
 START_TEST(threads_bit_identical)
 {
     static const int threads[3] = {1, 2, 8};
@@ -538,6 +578,7 @@ int main(void)
     tcase_add_test(tc, fast_equals_reference_nearest);
     tcase_add_test(tc, fast_equals_reference_bilinear);
     tcase_add_test(tc, fast_equals_reference_paper_rows);
+    tcase_add_test(tc, scratch_mapping_same_bytes);
     suite_add_tcase(s, tc);
     tc = tcase_create("threads");
     tcase_add_test(tc, threads_bit_identical);

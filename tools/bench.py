@@ -16,36 +16,44 @@ import time
 from pathlib import Path
 
 
-def rss_anon_kib(pid: int) -> int:
+def rss_kib(pid: int):
+    """RssAnon and RssFile of a live process, in KiB."""
+    anon = fil = 0
     try:
         with open(f"/proc/{pid}/status") as f:
             for line in f:
                 if line.startswith("RssAnon:"):
-                    return int(line.split()[1])
+                    anon = int(line.split()[1])
+                elif line.startswith("RssFile:"):
+                    fil = int(line.split()[1])
     except OSError:
         pass
-    return 0
+    return anon, fil
 
 
-def run_case(exe: str, args, out: Path) -> dict:
+def run_case(exe: str, args, out: Path, env=None) -> dict:
     t0 = time.perf_counter()
     pid = os.fork()
     if pid == 0:
         fd = os.open(os.devnull, os.O_WRONLY)
         os.dup2(fd, 1)
-        os.execv(exe, [exe] + args + ["-q", "-o", str(out)])
-    peak_anon = 0
+        e = dict(os.environ)
+        e.pop("JDT_KERNEL", None)
+        e.update(env or {})
+        os.execve(exe, [exe] + args + ["-q", "-o", str(out)], e)
+    peak_anon = peak_file = 0
     while True:
         wpid, status, ru = os.wait4(pid, os.WNOHANG)
         if wpid:
             break
-        peak_anon = max(peak_anon, rss_anon_kib(pid))
+        anon, fil = rss_kib(pid)
+        peak_anon, peak_file = max(peak_anon, anon), max(peak_file, fil)
         time.sleep(0.02)
     wall = time.perf_counter() - t0
     if not os.WIFEXITED(status) or os.WEXITSTATUS(status) != 0:
         raise SystemExit(f"jdt-solve {' '.join(args)} failed with status {status}")
     return {"wall_s": wall, "peak_rss_anon_mib": peak_anon / 1024,
-            "peak_rss_mib": ru.ru_maxrss / 1024}
+            "peak_rss_file_mib": peak_file / 1024, "peak_rss_mib": ru.ru_maxrss / 1024}
 
 
 def numpy_peer(solve: str, outdir: Path, nth: int, stages: int) -> dict:
@@ -81,6 +89,43 @@ def numpy_peer(solve: str, outdir: Path, nth: int, stages: int) -> dict:
             "runs": runs, "differ": differ, "agree": 1 - differ / lib.size}
 
 
+def huge(a, solve: str, outdir: Path) -> int:
+    """Item 6: theta3 30x finer than the paper's, a policy larger than RAM."""
+    import shutil
+    import subprocess
+    nth = a.huge_theta3_n
+    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * 8 + 2 * nth * 101 * 8 + (1 << 26)
+    free = shutil.disk_usage(outdir).free
+    print(f"huge grid {nth} x 101 x 301: needs {need / 1e9:.1f} GB on disk "
+          f"(policy + cost-to-go scratch), {free / 1e9:.1f} GB free", file=sys.stderr)
+    if free < need:
+        print(f"bench: not enough free disk for the huge grid in {outdir}: "
+              f"{free / 1e9:.1f} GB free, {need / 1e9:.1f} GB needed; skipped", file=sys.stderr)
+        return 3
+    f = outdir / "huge.jdtp"
+    args = ["--preset", "paper", "--interp", a.huge_interp, "--theta3-n", str(nth),
+            "--threads", "2"]
+    r = run_case(solve, args, f)
+    t0 = time.perf_counter()
+    tr = subprocess.run([str(Path(solve).parent / "jdt-trace"), str(f), "--summary"],
+                        check=True, capture_output=True, text=True)
+    r["trace_wall_s"] = time.perf_counter() - t0
+    r["trace_summary"] = json.loads(tr.stdout)
+    t0 = time.perf_counter()
+    subprocess.run([str(Path(solve).parent / "jdt-trace"), str(f), "--verify"],
+                   check=True, capture_output=True, text=True)
+    r["verify_wall_s"] = time.perf_counter() - t0
+    r.update(grid=f"{nth} x 101 nodes x 301 stages", interp=a.huge_interp,
+             policy_bytes=f.stat().st_size,
+             pairs_per_s=nth * 101 * 300 * 101 / r["wall_s"])
+    if not a.keep_huge:
+        f.unlink()
+    (outdir / "huge.json").write_text(json.dumps(r, indent=2) + "\n")
+    print(json.dumps(r, indent=2))
+    print(f"\nwrote {outdir}/huge.json")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
@@ -92,43 +137,63 @@ def main() -> int:
                     help="theta3 nodes of the reduced grid shared with the numpy peer")
     ap.add_argument("--numpy-stages", type=int, default=31)
     ap.add_argument("--no-numpy", action="store_true")
+    ap.add_argument("--huge", action="store_true",
+                    help="only the 30x finer theta3 grid (27 GB policy), solve + trace + verify")
+    ap.add_argument("--huge-theta3-n", type=int, default=444301)
+    ap.add_argument("--huge-interp", default="bilinear")
+    ap.add_argument("--keep-huge", action="store_true")
     a = ap.parse_args()
-    stages = 301 if a.full else a.stages
-    nth, nw, nu = a.theta3_n, 101, 101
-    pairs = nth * nw * (stages - 1) * nu
     solve = f"{a.bin}/jdt-solve"
     outdir = Path(a.out)
     outdir.mkdir(parents=True, exist_ok=True)
+    if a.huge:
+        return huge(a, solve, outdir)
+    stages = 301 if a.full else a.stages
+    nth, nw, nu = a.theta3_n, 101, 101
+    pairs = nth * nw * (stages - 1) * nu
+    # (interp, criterion, method, threads, kernel)
+    cases = []
+    for interp in ("nearest", "bilinear"):
+        for crit in (("P1", "P2") if a.full else ("P1",)):
+            for threads in (1, 2):
+                cases.append((interp, crit, "fast", threads, "best"))
+        cases.append((interp, "P1", "fast", 2, "portable"))
+        cases.append((interp, "P1", "reference", 2, "best"))
+        if not a.full:
+            cases.append((interp, "P1", "reference", 1, "best"))
     results = []
     with tempfile.TemporaryDirectory(dir=outdir) as tmp:
-        for interp in ("nearest", "bilinear"):
-            for method in ("reference", "fast"):
-                for threads in (1, 2):
-                    args = ["--preset", "paper", "--interp", interp, "--method", method,
-                            "--threads", str(threads), "--stages", str(stages),
-                            "--theta3-n", str(nth)]
-                    r = run_case(solve, args, Path(tmp) / "b.jdtp")
-                    r.update(interp=interp, method=method, threads=threads,
-                             pairs_per_s=pairs / r["wall_s"])
-                    results.append(r)
-                    print(json.dumps(r), file=sys.stderr)
+        for interp, crit, method, threads, kernel in cases:
+            args = ["--preset", "paper", "--interp", interp, "--criterion", crit,
+                    "--method", method, "--threads", str(threads), "--stages", str(stages),
+                    "--theta3-n", str(nth)]
+            env = {"JDT_KERNEL": "portable"} if kernel == "portable" else {}
+            r = run_case(solve, args, Path(tmp) / "b.jdtp", env)
+            r.update(interp=interp, criterion=crit, method=method, threads=threads,
+                     kernel=kernel, pairs_per_s=pairs / r["wall_s"])
+            results.append(r)
+            print(json.dumps(r), file=sys.stderr)
 
     peer = None if a.no_numpy else numpy_peer(solve, outdir, a.numpy_theta3_n, a.numpy_stages)
 
-    def find(i, m, t):
-        return next(r for r in results if (r["interp"], r["method"], r["threads"]) == (i, m, t))
+    def find(i, c, m, t, k="best"):
+        return next((r for r in results
+                     if (r["interp"], r["criterion"], r["method"], r["threads"], r["kernel"])
+                     == (i, c, m, t, k)), None)
 
     lines = [f"Grid {nth} x {nw} nodes x {stages} stages, {nu} controls "
              f"({pairs:.3g} node-control pairs); one command, same machine.", "",
-             "| lookup | method | threads | wall (s) | pairs/s | vs reference | vs 1 thread | "
-             "peak RssAnon (MiB) | peak RSS (MiB) |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "| lookup | criterion | method | kernel | threads | wall (s) | pairs/s | "
+             "vs reference (2 threads) | vs 1 thread | peak RssAnon (MiB) | peak RSS (MiB) |",
+             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
-        ref = find(r["interp"], "reference", r["threads"])
-        one = find(r["interp"], r["method"], 1)
-        lines.append(f"| {r['interp']} | {r['method']} | {r['threads']} | {r['wall_s']:.2f} | "
-                     f"{r['pairs_per_s']:.3g} | {ref['wall_s'] / r['wall_s']:.2f}x | "
-                     f"{one['wall_s'] / r['wall_s']:.2f}x | {r['peak_rss_anon_mib']:.1f} | "
-                     f"{r['peak_rss_mib']:.1f} |")
+        ref = find(r["interp"], "P1", "reference", 2)
+        one = find(r["interp"], r["criterion"], r["method"], 1, r["kernel"])
+        vs_ref = f"{ref['wall_s'] / r['wall_s']:.2f}x" if ref and r["criterion"] == "P1" else "-"
+        vs_one = f"{one['wall_s'] / r['wall_s']:.2f}x" if one else "-"
+        lines.append(f"| {r['interp']} | {r['criterion']} | {r['method']} | {r['kernel']} | "
+                     f"{r['threads']} | {r['wall_s']:.2f} | {r['pairs_per_s']:.3g} | {vs_ref} | "
+                     f"{vs_one} | {r['peak_rss_anon_mib']:.1f} | {r['peak_rss_mib']:.1f} |")
     if peer:
         lines += ["", f"numpy peer (nearest, P1) on {peer['grid']}, {peer['pairs']:.3g} pairs:", "",
                   "| solver | wall (s) | pairs/s | vs numpy |", "|---|---:|---:|---:|"]
