@@ -82,13 +82,14 @@ extern "C" {
     X(E_INCOMPLETE, -33, "policy file is from an incomplete solve")           \
     X(E_SLAB_CRC, -34, "policy stage checksum mismatch")                      \
     X(E_ARGUMENT, -35, "invalid argument")                                    \
-    X(E_THREADS, -36, "invalid thread count")
+    X(E_THREADS, -36, "invalid thread count")                                 \
+    X(E_BUSY, -37, "another solve is writing the same file")
 
 typedef enum jdt_status {
 #define JDT__ENUM(name, value, text) JDT_##name = value,
     JDT_STATUS_MAP(JDT__ENUM)
 #undef JDT__ENUM
-    JDT__STATUS_END = -37
+    JDT__STATUS_END = -38
 } jdt_status;
 
 /* Per-call error report.  Pass NULL if only the return code is wanted. */
@@ -290,21 +291,36 @@ typedef struct jdt_solve_options {
     jdt_progress_fn progress; /* may be NULL */
     void *userdata;
     int method;               /* jdt_solve_method; both give the same bytes */
+    /* Checkpoints: every checkpoint_s seconds of solving (0: after every
+     * stage; < 0: never) the finished stages and the cost-to-go of the
+     * last one are made durable in ".NAME.ckpt" beside the output. */
+    double checkpoint_s;
+    /* resume = 1: continue from the newest valid checkpoint of the same
+     * problem, if there is one (else start afresh), and keep the partial
+     * file and checkpoint when cancelled, so that it can be resumed again.
+     * The result is byte-identical to an uninterrupted solve. */
+    int resume;
+    int *resumed_from;        /* if not NULL, receives the stage resumed
+                                 from, or -1 for a fresh solve */
 } jdt_solve_options;
 
-/* Defaults: threads 0, no callback, JDT_SOLVE_FAST. */
+/* Defaults: threads 0, no callback, JDT_SOLVE_FAST, checkpoint_s 60,
+ * resume 0, resumed_from NULL. */
 JDT_EXPORT void jdt_solve_options_init(jdt_solve_options *o);
 
-/* Solve *p by backward DP and write the policy file `path`: written to a
- * temporary file beside it, synced and renamed into place, so `path` holds
+/* Solve *p by backward DP and write the policy file `path`: written to
+ * ".NAME.partial" beside it (locked: one solve a target at a time), its
+ * whole size reserved first, synced and renamed into place, so `path` holds
  * the old file or a complete policy, never a partial one.
  * Parameters: p, the problem; path, the output file; opt, options (NULL for
  * the defaults); cost0, if not NULL, receives the DP cost-to-go at the
  * problem's start state (only on success); err, optional error report.
- * Memory: two stages of cost-to-go (16 bytes a node) and a block table,
- * whatever the number of stages.
+ * Memory: two stages of cost-to-go (16 bytes a node), a block table and a
+ * slab, whatever the number of stages; above 32 MiB they live in an
+ * unlinked file beside the output, mapped, not in anonymous memory.
  * Errors: all of jdt_problem_validate(), JDT_E_THREADS, JDT_E_ARGUMENT
- * (unknown method), JDT_E_CREATE,
+ * (unknown method, non-finite checkpoint_s), JDT_E_BUSY (another solve
+ * holds `path`'s partial file), JDT_E_CREATE,
  * JDT_E_NOSPACE, JDT_E_IO, JDT_E_NOMEM, JDT_E_CANCELLED, JDT_E_NO_SOLUTION
  * (the start state has infinite cost-to-go; no file is written). */
 JDT_EXPORT int jdt_solve(const jdt_problem *p, const char *path,

@@ -20,10 +20,12 @@
  *  - Only V_k and V_{k+1} are in memory; each stage's slab goes to the
  *    policy file as soon as it is done.
  */
+#define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #ifdef JDT_HAVE_OPENMP
 #include <omp.h>
@@ -36,6 +38,9 @@ void jdt_solve_options_init(jdt_solve_options *o)
         o->method = JDT_SOLVE_FAST;
         o->progress = NULL;
         o->userdata = NULL;
+        o->checkpoint_s = 60.0;
+        o->resume = 0;
+        o->resumed_from = NULL;
     }
 }
 
@@ -389,6 +394,13 @@ static void build_block_min(dp_ctx *c, const double *V, int threads)
     }
 }
 
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 int jdt_solve(const jdt_problem *p, const char *path,
               const jdt_solve_options *opt, double *cost0, jdt_error *err)
 {
@@ -401,7 +413,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
     unsigned char *feas = NULL;
     size_t nodes, vbytes, bbytes, mbytes = 0;
     void *map = NULL;
-    int32_t N, k;
+    double last_ck;
+    int32_t N, k, kstart;
     int rc, threads, vmap = 0;
 
     if ((rc = jdt_problem_validate(p, err)))
@@ -417,6 +430,16 @@ int jdt_solve(const jdt_problem *p, const char *path,
                        "options.method = %d: must be JDT_SOLVE_FAST (0) or "
                        "JDT_SOLVE_REFERENCE (1)",
                        o.method);
+    if (isnan(o.checkpoint_s))
+        return err_set(err, JDT_E_ARGUMENT,
+                       "options.checkpoint_s = %.17g: must be a number of "
+                       "seconds (< 0: never)",
+                       o.checkpoint_s);
+    if (o.resume != 0 && o.resume != 1)
+        return err_set(err, JDT_E_ARGUMENT,
+                       "options.resume = %d: must be 0 or 1", o.resume);
+    if (o.resumed_from)
+        *o.resumed_from = -1;
     if (o.threads < 0 || o.threads > 4096)
         return err_set(err, JDT_E_THREADS,
                        "threads = %d: must be 0 (default) or 1..4096",
@@ -537,7 +560,33 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.bmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes);
     }
 
-    for (k = N - 1; k >= 0; k--) {
+    /* stage N-1 feasibility per theta node: the terminal set of stage N-2 */
+    {
+        const double tN = p->path.duration;
+        int32_t i;
+        for (i = 0; i < c.nth; i++) {
+            task_row r;
+            feas[i] = (unsigned char)task_row_eval(
+                &c.task, tN, axis_node(c.ath, c.hth, i), &r);
+        }
+    }
+    kstart = N - 1;
+    if (o.resume) {
+        int16_t *buf = pf_stage_begin(w, N - 1, err, &rc);
+        int32_t kr;
+        if (!buf)
+            goto out;
+        if (pf_resume(w, Vnext, buf, &kr)) {
+            kstart = kr - 1;
+            if (o.resumed_from)
+                *o.resumed_from = kr;
+            if (c.fast && kstart < N - 2 && c.kg.isa != KERN_ISA_AVX512)
+                build_block_min(&c, Vnext, threads);
+        }
+    }
+    last_ck = now_s();
+
+    for (k = kstart; k >= 0; k--) {
         int16_t *slab = pf_stage_begin(w, k, err, &rc);
         long nfeas = 0;
         int32_t i;
@@ -553,10 +602,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
 #else
             const dp_scratch *mine = &sc[0];
 #endif
-            const int f = dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
-            if (k == N - 1)
-                feas[i] = (unsigned char)f;
-            nfeas += f;
+            nfeas += dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
         }
         if ((rc = pf_stage_end(w, k, err)))
             goto out;
@@ -579,9 +625,25 @@ int jdt_solve(const jdt_problem *p, const char *path,
         if (o.progress && o.progress(o.userdata, N - k, N)) {
             rc = err_set(err, JDT_E_CANCELLED,
                          "solve cancelled by the progress callback after %ld of "
-                         "%ld stages",
-                         (long)(N - k), (long)N);
+                         "%ld stages%s",
+                         (long)(N - k), (long)N,
+                         o.resume && k > 0 ? " (resumable: partial file and "
+                                             "checkpoint kept)"
+                                           : "");
+            if (o.resume && k > 0) {
+                jdt_error e2;
+                if (pf_checkpoint(w, k, Vnext, &e2) == JDT_OK) {
+                    pf_abort_keep(w, 1);
+                    w = NULL;
+                }
+            }
             goto out;
+        }
+        if (k > 0 && o.checkpoint_s >= 0.0 &&
+            now_s() - last_ck >= o.checkpoint_s) {
+            if ((rc = pf_checkpoint(w, k, Vnext, err)))
+                goto out;
+            last_ck = now_s();
         }
     }
     /* Vnext now holds V_0 */

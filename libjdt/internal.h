@@ -198,6 +198,15 @@ int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err);
 int pf_commit(pf_writer *w, const double *cost0, double cost_start,
               jdt_error *err);
 void pf_abort(pf_writer *w);
+/* pf_abort that keeps the partial file and checkpoint (keep = 1), for a
+ * resumable cancel. */
+void pf_abort_keep(pf_writer *w, int keep);
+/* Record stages k..N-1 as done with V_k their cost-to-go (durably). */
+int pf_checkpoint(pf_writer *w, int32_t k, const double *V, jdt_error *err);
+/* Load the newest valid checkpoint of this problem: V gets V_k, slab is a
+ * slab-sized buffer to verify with; returns 1 and sets *k, or 0 if there
+ * is none that holds. */
+int pf_resume(pf_writer *w, double *V, int16_t *slab, int32_t *k);
 /* `bytes` of zeroed shared memory backed by an unlinked file beside the
  * policy (for cost-to-go tables larger than PF_SCRATCH_MIN). */
 #define PF_SCRATCH_MIN ((size_t)32 << 20)
@@ -218,7 +227,12 @@ struct jdt_policy {
     size_t slab_elems; /* nodes per stage */
     double cost_start; /* DP cost-to-go at the problem's start */
     uint32_t crc_table_crc, cost0_crc;
+    int fd; /* kept open to check the size before each access */
 };
+
+/* JDT_E_FILE_SIZE if the file behind pol is now shorter than its mapping
+ * (reading it would raise SIGBUS); JDT_E_IO if it cannot be checked. */
+int pf_check_size(const jdt_policy *pol, jdt_error *err);
 
 /* ---- lookup helpers shared by dp.c and trace.c ---- */
 

@@ -26,6 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -270,7 +271,10 @@ static int header_decode(hdr_buf *h, uint64_t file_len, pf_meta *m,
 
 struct pf_writer {
     int fd;
-    char *path, *tmp, *dir;
+    char *path, *tmp, *ckpt, *dir;
+    int ckfd;        /* checkpoint file, -1 until the first checkpoint */
+    int ckslot;      /* the slot the next checkpoint writes */
+    uint32_t hdr_crc; /* CRC-32C of the partial file's initial header */
     pf_meta m;
     uint32_t *crc;
     int16_t *slab; /* the stage being filled */
@@ -354,11 +358,15 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
         w->page = 4096;
     w->path = malloc(n + 1);
     w->tmp = malloc(n + 48);
+    w->ckpt = malloc(n + 48);
     w->dir = malloc(n + 2);
+    w->ckfd = -1;
     if (w->tmp)
         w->tmp[0] = '\0';
+    if (w->ckpt)
+        w->ckpt[0] = '\0';
     w->crc = calloc((size_t)p->grid.stages, sizeof *w->crc);
-    if (!w->path || !w->tmp || !w->dir || !w->crc) {
+    if (!w->path || !w->tmp || !w->ckpt || !w->dir || !w->crc) {
         pf_abort(w);
         return err_set(err, JDT_E_NOMEM, "out of memory");
     }
@@ -382,20 +390,43 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     } else {
         strcpy(w->dir, ".");
     }
-    /* ".NAME.tmp.PID.NANOSECONDS": O_EXCL makes it ours; mode 0666 less
-     * the umask, like any new file (mkstemp would give 0600) */
+    /* ".NAME.partial": one name per target, so an interrupted solve can be
+     * resumed; an exclusive lock makes it ours (a second solve into the same
+     * target fails with JDT_E_BUSY), and the inode check makes sure the
+     * locked file is still the one at that name (not one just renamed into
+     * place by a solve that finished meanwhile).  Mode 0666 less the
+     * umask, like any new file. */
+    snprintf(w->tmp, n + 48, "%.*s.%s.partial", (int)(base - path), path, base);
+    snprintf(w->ckpt, n + 48, "%.*s.%s.ckpt", (int)(base - path), path, base);
     {
         int tries;
-        w->fd = -1;
-        for (tries = 0; tries < 64 && w->fd < 0; tries++) {
-            struct timespec ts;
-            clock_gettime(CLOCK_REALTIME, &ts);
-            snprintf(w->tmp, n + 48, "%.*s.%s.tmp.%ld.%ld%02d",
-                     (int)(base - path), path, base, (long)getpid(),
-                     (long)ts.tv_nsec, tries);
-            w->fd = open(w->tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-            if (w->fd < 0 && errno != EEXIST)
+        for (tries = 0; tries < 16; tries++) {
+            struct stat a, b;
+            w->fd = open(w->tmp, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+            if (w->fd < 0)
                 break;
+            if (flock(w->fd, LOCK_EX | LOCK_NB)) {
+                const int e = errno;
+                close(w->fd);
+                w->fd = -1;
+                w->tmp[0] = '\0'; /* not ours to remove */
+                if (e == EWOULDBLOCK) {
+                    pf_abort(w);
+                    return err_set(err, JDT_E_BUSY,
+                                   "another solve is writing \"%s\" (its "
+                                   "partial file is locked)",
+                                   path);
+                }
+                rc = io_err(err, JDT_E_CREATE, "cannot lock the partial file of",
+                            path, e);
+                pf_abort(w);
+                return rc;
+            }
+            if (fstat(w->fd, &a) == 0 && stat(w->tmp, &b) == 0 &&
+                a.st_ino == b.st_ino && a.st_dev == b.st_dev)
+                break;
+            close(w->fd); /* renamed or removed meanwhile: try again */
+            w->fd = -1;
         }
     }
     if (w->fd < 0) {
@@ -413,6 +444,8 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     rc = posix_fallocate(w->fd, 0, (off_t)w->m.L.file_size);
     if (rc == EINVAL || rc == EOPNOTSUPP)
         rc = zero_fill(w->fd, w->m.L.file_size);
+    if (!rc && ftruncate(w->fd, (off_t)w->m.L.file_size)) /* a longer old one */
+        rc = errno;
     if (rc) {
         char b[128];
         rc = err_set(err, rc == ENOSPC || rc == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
@@ -423,12 +456,190 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
         return rc;
     }
     header_encode(&w->m, &h);
+    /* over the bytes before the stored CRC: a CRC over data and its own
+     * CRC is the same constant for every header */
+    w->hdr_crc = crc32c(0, h.b, PF_CRC_AT);
     if ((rc = write_all(w->fd, h.b, PF_HEADER, 0, w->tmp, err))) {
         pf_abort(w);
         return rc;
     }
     *out = w;
     return JDT_OK;
+}
+
+/* ---- checkpoints ----
+ *
+ * ".NAME.ckpt" holds two slots, written alternately, so a crash while one
+ * is written leaves the other intact.  A slot is a 64-byte header and its
+ * data: the CRC of every slab (stages k..N-1 meaningful) and V_k, the
+ * cost-to-go of its first completed stage.  Written in this order: the
+ * partial file's slabs are synced, then the slot's data, a sync, the
+ * slot's header (with the CRC of the data and of itself), a sync.  A slot
+ * is used only if both CRCs hold, it names this partial file's header
+ * (same problem, same layout) and every slab k..N-1 of the partial file
+ * still has its recorded CRC; otherwise the solve starts from scratch. */
+
+#define CK_MAGIC "JDTCKPT\n"
+#define CK_HDR 64u
+
+static uint64_t ck_slot_bytes(const pf_writer *w)
+{
+    return align_up(CK_HDR + 4u * (uint64_t)w->m.p.grid.stages +
+                        8u * w->m.L.nodes,
+                    4096);
+}
+
+static int read_all(int fd, void *buf, size_t n, uint64_t off)
+{
+    unsigned char *p = (unsigned char *)buf;
+    while (n) {
+        const ssize_t k = pread(fd, p, n > (1u << 30) ? (1u << 30) : n, (off_t)off);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return -1;
+        p += k;
+        n -= (size_t)k;
+        off += (uint64_t)k;
+    }
+    return 0;
+}
+
+int pf_checkpoint(pf_writer *w, int32_t k, const double *V, jdt_error *err)
+{
+    const uint64_t slot = ck_slot_bytes(w);
+    const uint64_t base = (uint64_t)w->ckslot * slot;
+    const size_t tbytes = 4u * (size_t)w->m.p.grid.stages;
+    const size_t vbytes = 8u * (size_t)w->m.L.nodes;
+    unsigned char h[CK_HDR];
+    uint32_t crc, u32;
+    int32_t i32;
+    uint64_t u64;
+    int rc;
+    if (fdatasync(w->fd))
+        return io_err(err, JDT_E_IO, "cannot sync", w->tmp, errno);
+    if (w->ckfd < 0) {
+        w->ckfd = open(w->ckpt, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        if (w->ckfd < 0)
+            return io_err(err, JDT_E_CREATE, "cannot create checkpoint",
+                          w->ckpt, errno);
+        rc = posix_fallocate(w->ckfd, 0, (off_t)(2u * slot));
+        if (rc == EINVAL || rc == EOPNOTSUPP)
+            rc = 0; /* written in full anyway */
+        if (rc) {
+            char b[128];
+            return err_set(err, rc == ENOSPC || rc == EFBIG ? JDT_E_NOSPACE
+                                                            : JDT_E_IO,
+                           "cannot reserve %llu bytes for checkpoint \"%s\": %s",
+                           (unsigned long long)(2u * slot), w->ckpt,
+                           errno_text(rc, b, sizeof b));
+        }
+    }
+    /* invalidate the slot's header first: a torn write then fails its CRC */
+    memset(h, 0, sizeof h);
+    if ((rc = write_all(w->ckfd, h, CK_HDR, base, w->ckpt, err)) ||
+        (rc = write_all(w->ckfd, w->crc, tbytes, base + CK_HDR, w->ckpt, err)) ||
+        (rc = write_all(w->ckfd, V, vbytes, base + CK_HDR + tbytes, w->ckpt,
+                        err)))
+        return rc;
+    if (fdatasync(w->ckfd))
+        return io_err(err, JDT_E_IO, "cannot sync", w->ckpt, errno);
+    crc = crc32c(crc32c(0, w->crc, tbytes), V, vbytes);
+    memcpy(h, CK_MAGIC, 8);
+    u32 = 1;
+    memcpy(h + 8, &u32, 4);
+    i32 = k;
+    memcpy(h + 12, &i32, 4);
+    u64 = w->m.L.nodes;
+    memcpy(h + 16, &u64, 8);
+    i32 = w->m.p.grid.stages;
+    memcpy(h + 24, &i32, 4);
+    memcpy(h + 28, &w->hdr_crc, 4);
+    memcpy(h + 32, &crc, 4);
+    u32 = crc32c(0, h, CK_HDR - 4);
+    memcpy(h + CK_HDR - 4, &u32, 4);
+    if ((rc = write_all(w->ckfd, h, CK_HDR, base, w->ckpt, err)))
+        return rc;
+    if (fdatasync(w->ckfd))
+        return io_err(err, JDT_E_IO, "cannot sync", w->ckpt, errno);
+    w->ckslot ^= 1;
+    return JDT_OK;
+}
+
+int pf_resume(pf_writer *w, double *V, int16_t *slab, int32_t *k_out)
+{
+    const int32_t N = w->m.p.grid.stages;
+    const uint64_t slot = ck_slot_bytes(w);
+    const size_t tbytes = 4u * (size_t)N;
+    const size_t vbytes = 8u * (size_t)w->m.L.nodes;
+    int32_t ks[2];
+    uint32_t dcrc[2];
+    uint32_t *table;
+    int fd, s, order[2], n = 0, found = 0;
+
+    fd = open(w->ckpt, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    for (s = 0; s < 2; s++) {
+        unsigned char h[CK_HDR];
+        uint32_t u32, hc, pc;
+        int32_t k, stages;
+        uint64_t nodes;
+        ks[s] = -1;
+        if (read_all(fd, h, CK_HDR, (uint64_t)s * slot))
+            continue;
+        memcpy(&hc, h + CK_HDR - 4, 4);
+        memcpy(&u32, h + 8, 4);
+        memcpy(&k, h + 12, 4);
+        memcpy(&nodes, h + 16, 8);
+        memcpy(&stages, h + 24, 4);
+        memcpy(&pc, h + 28, 4);
+        if (memcmp(h, CK_MAGIC, 8) != 0 || hc != crc32c(0, h, CK_HDR - 4) ||
+            u32 != 1 || nodes != w->m.L.nodes || stages != N ||
+            pc != w->hdr_crc || k < 0 || k > N - 1)
+            continue;
+        ks[s] = k;
+        memcpy(&dcrc[s], h + 32, 4);
+    }
+    /* most progress (lowest k) first */
+    if (ks[0] >= 0)
+        order[n++] = 0;
+    if (ks[1] >= 0) {
+        if (n && ks[1] < ks[0]) {
+            order[1] = order[0];
+            order[0] = 1;
+            n++;
+        } else {
+            order[n++] = 1;
+        }
+    }
+    table = malloc(tbytes);
+    for (s = 0; table && s < n && !found; s++) {
+        const int sl = order[s];
+        const uint64_t base = (uint64_t)sl * slot;
+        int32_t k;
+        int ok = 1;
+        if (read_all(fd, table, tbytes, base + CK_HDR) ||
+            read_all(fd, V, vbytes, base + CK_HDR + tbytes) ||
+            crc32c(crc32c(0, table, tbytes), V, vbytes) != dcrc[sl])
+            continue;
+        for (k = ks[sl]; k < N && ok; k++) {
+            const uint64_t off =
+                w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
+            ok = read_all(w->fd, slab, (size_t)w->m.L.slab_bytes, off) == 0 &&
+                 crc32c(0, slab, (size_t)w->m.L.slab_bytes) == table[k];
+        }
+        if (!ok)
+            continue;
+        memcpy(w->crc, table, tbytes);
+        w->m.completed = N - ks[sl];
+        w->ckslot = sl ^ 1; /* keep the slot just loaded intact */
+        *k_out = ks[sl];
+        found = 1;
+    }
+    free(table);
+    close(fd);
+    return found;
 }
 
 int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
@@ -479,6 +690,7 @@ void *pf_scratch_map(pf_writer *w, size_t bytes, jdt_error *err, int *rc)
         return NULL;
     }
     snprintf(name, n, "%s.v", w->tmp);
+    unlink(name); /* a leftover of a killed solve: the lock makes it ours */
     fd = open(name, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
     if (fd < 0) {
         *rc = io_err(err, JDT_E_CREATE, "cannot create scratch file", name,
@@ -566,12 +778,8 @@ int pf_commit(pf_writer *w, const double *cost0, double cost_start,
         rc = io_err(err, JDT_E_IO, "cannot sync", w->tmp, errno);
         goto fail;
     }
-    if (close(w->fd)) {
-        w->fd = -1;
-        rc = io_err(err, JDT_E_IO, "cannot close", w->tmp, errno);
-        goto fail;
-    }
-    w->fd = -1;
+    /* the lock stays held (fd open) across the rename: nobody can take the
+     * partial name's file while it becomes the target */
     if (rename(w->tmp, w->path)) {
         rc = io_err(err, JDT_E_CREATE, "cannot rename the finished file to",
                     w->path, errno);
@@ -579,25 +787,35 @@ int pf_commit(pf_writer *w, const double *cost0, double cost_start,
     }
     w->tmp[0] = '\0';
     rc = sync_dir(w->dir, err);
-    pf_abort(w);
+    pf_abort(w); /* removes the checkpoint */
     return rc;
 fail:
     pf_abort(w);
     return rc;
 }
 
-void pf_abort(pf_writer *w)
+void pf_abort(pf_writer *w) { pf_abort_keep(w, 0); }
+
+void pf_abort_keep(pf_writer *w, int keep)
 {
     if (!w)
         return;
     if (w->own_slab)
         free(w->slab);
+    if (!keep) {
+        /* while the lock is held: nobody else can be using these names */
+        if (w->ckpt && w->ckpt[0] && w->fd >= 0)
+            unlink(w->ckpt);
+        if (w->tmp && w->tmp[0])
+            unlink(w->tmp);
+    }
+    if (w->ckfd >= 0)
+        close(w->ckfd);
     if (w->fd >= 0)
         close(w->fd);
-    if (w->tmp && w->tmp[0])
-        unlink(w->tmp);
     free(w->path);
     free(w->tmp);
+    free(w->ckpt);
     free(w->dir);
     free(w->crc);
     free(w);
@@ -659,14 +877,19 @@ int jdt_policy_open(const char *path, jdt_policy **out, jdt_error *err)
     }
     map = mmap(NULL, (size_t)m.L.file_size, PROT_READ, MAP_SHARED, fd, 0);
     rc = errno;
-    close(fd);
-    if (map == MAP_FAILED)
+    if (map == MAP_FAILED) {
+        close(fd);
         return io_err(err, JDT_E_IO, "cannot map policy file", path, rc);
+    }
     pol = calloc(1, sizeof *pol);
     if (!pol) {
         munmap(map, (size_t)m.L.file_size);
+        close(fd);
         return err_set(err, JDT_E_NOMEM, "out of memory");
     }
+    /* the descriptor stays open: every access checks the file still has
+     * its size (a truncated mapping would raise SIGBUS) */
+    pol->fd = fd;
     pol->problem = m.p;
     pol->map = map;
     pol->map_len = (size_t)m.L.file_size;
@@ -689,15 +912,33 @@ void jdt_policy_close(jdt_policy *pol)
     if (!pol)
         return;
     munmap(pol->map, pol->map_len);
+    close(pol->fd);
     free(pol);
+}
+
+int pf_check_size(const jdt_policy *pol, jdt_error *err)
+{
+    struct stat st;
+    if (fstat(pol->fd, &st))
+        return io_err(err, JDT_E_IO, "cannot stat", "policy file", errno);
+    if ((uint64_t)st.st_size < (uint64_t)pol->map_len)
+        return err_set(err, JDT_E_FILE_SIZE,
+                       "the policy file shrank to %llu bytes while open (it "
+                       "has %llu): it was truncated or rewritten in place",
+                       (unsigned long long)st.st_size,
+                       (unsigned long long)pol->map_len);
+    return JDT_OK;
 }
 
 int jdt_policy_verify(const jdt_policy *pol, jdt_error *err)
 {
     int32_t k;
+    int rc;
     size_t stages;
     if (!pol)
         return err_set(err, JDT_E_NULL, "policy is NULL");
+    if ((rc = pf_check_size(pol, err)))
+        return rc;
     stages = (size_t)pol->problem.grid.stages;
     if (crc32c(0, pol->slab_crc, stages * 4u) != pol->crc_table_crc)
         return err_set(err, JDT_E_SLAB_CRC,
@@ -753,8 +994,11 @@ int jdt_policy_cost0(const jdt_policy *pol, double theta3, double dtheta3,
                      double *cost, jdt_error *err)
 {
     const jdt_grid *g;
+    int rc;
     if (!pol || !cost)
         return err_set(err, JDT_E_NULL, "%s is NULL", pol ? "cost" : "policy");
+    if ((rc = pf_check_size(pol, err)))
+        return rc;
     g = &pol->problem.grid;
     if (!isfinite(theta3) || !isfinite(dtheta3))
         return err_set(err, JDT_E_ARGUMENT,

@@ -6,6 +6,7 @@ foreach t : [
     ['test-dp', 'dp'],
     ['test-trace', 'trace'],
     ['test-task', 'task'],
+    ['test-resume', 'resume'],
   ]
   exe = executable(t[0], t[0] + '.c',
     dependencies: [libjdt_dep, check_dep, m_dep])

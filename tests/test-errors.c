@@ -24,7 +24,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 /* ------------------------------------------------------------------------ */
@@ -1165,6 +1168,106 @@ START_TEST(solve_failure_keeps_old_file)
 }
 END_TEST
 
+/* A full disk (RLIMIT_FSIZE, in a child) fails up front with
+ * JDT_E_NOSPACE naming the file and leaves nothing; an unwritable
+ * directory fails with JDT_E_CREATE. */
+START_TEST(solve_disk_full_and_unwritable)
+{
+    jdt_problem p;
+    char dir[4200], path[4400];
+    jdt_error e;
+    pid_t pid;
+    int st, rc;
+    tmp_subdir(dir, sizeof dir, "full");
+    snprintf(path, sizeof path, "%s/f.jdtp", dir);
+    pid = fork();
+    ck_assert_int_ge(pid, 0);
+    if (pid == 0) {
+        struct rlimit rl;
+        rl.rlim_cur = rl.rlim_max = 8192; /* the policy needs more */
+        signal(SIGXFSZ, SIG_IGN);              /* EFBIG, not a signal */
+        if (setrlimit(RLIMIT_FSIZE, &rl))
+            _exit(10);
+        small(&p);
+        err_reset(&e);
+        rc = jdt_solve(&p, path, NULL, NULL, &e);
+        if (rc != JDT_E_NOSPACE) {
+            fprintf(stderr, "disk-full solve: %d %s\n", rc, e.message);
+            _exit(11);
+        }
+        if (!strstr(e.message, "f.jdtp") || !strstr(e.message, "reserve"))
+            _exit(12);
+        _exit(0);
+    }
+    ck_assert_int_eq(waitpid(pid, &st, 0), pid);
+    ck_assert_msg(WIFEXITED(st) && WEXITSTATUS(st) == 0,
+                  "disk-full child: status %d (11: wrong code, 12: message)",
+                  WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+    expect_dir_holds_only("after a disk-full solve", dir, NULL);
+
+    small(&p);
+    err_reset(&e);
+    rc = jdt_solve(&p, "/proc/jdt-no-write/x.jdtp", NULL, NULL, &e);
+    expect_err("solve into /proc", rc, &e, JDT_E_CREATE, "/proc/jdt-no-write",
+               NULL, NULL);
+    if (geteuid() != 0) { /* root writes anywhere */
+        ck_assert_int_eq(chmod(dir, 0555), 0);
+        err_reset(&e);
+        rc = jdt_solve(&p, path, NULL, NULL, &e);
+        expect_err("solve into a read-only directory", rc, &e, JDT_E_CREATE,
+                   "f.jdtp", NULL, NULL);
+        ck_assert_int_eq(chmod(dir, 0755), 0);
+    }
+}
+END_TEST
+
+/* A policy truncated while open gives JDT_E_FILE_SIZE from every reader,
+ * not SIGBUS; one removed while open still reads (the mapping holds it). */
+START_TEST(policy_truncated_or_removed_while_open)
+{
+    jdt_problem p;
+    jdt_policy *pol;
+    jdt_error e;
+    jdt_trace_row rows[64];
+    jdt_trace_summary sum;
+    char dir[4200], path[4400];
+    struct stat stt;
+    double c;
+    tmp_subdir(dir, sizeof dir, "trunc");
+    snprintf(path, sizeof path, "%s/t.jdtp", dir);
+    small(&p);
+    solve_ok(&p, path);
+    ck_assert_int_le(p.grid.stages, 64);
+    ck_assert_int_eq(jdt_policy_open(path, &pol, NULL), JDT_OK);
+    ck_assert_int_eq(stat(path, &stt), 0);
+    ck_assert_int_eq(truncate(path, stt.st_size / 2), 0);
+    err_reset(&e);
+    expect_err("trace of a truncated policy",
+               jdt_trace(pol, p.start_theta3, p.start_dtheta3, rows, 64, &sum, &e),
+               &e, JDT_E_FILE_SIZE, "shrank", NULL, NULL);
+    err_reset(&e);
+    expect_err("verify of a truncated policy", jdt_policy_verify(pol, &e), &e,
+               JDT_E_FILE_SIZE, "truncated", NULL, NULL);
+    err_reset(&e);
+    expect_err("cost0 of a truncated policy",
+               jdt_policy_cost0(pol, p.start_theta3, 0.0, &c, &e), &e,
+               JDT_E_FILE_SIZE, NULL, NULL, NULL);
+    jdt_policy_close(pol);
+    unlink(path);
+
+    solve_ok(&p, path);
+    ck_assert_int_eq(jdt_policy_open(path, &pol, NULL), JDT_OK);
+    ck_assert_int_eq(unlink(path), 0);
+    err_reset(&e);
+    expect_ok("verify of a removed policy", jdt_policy_verify(pol, &e), &e);
+    err_reset(&e);
+    expect_ok("trace of a removed policy",
+              jdt_trace(pol, p.start_theta3, p.start_dtheta3, rows, 64, &sum, &e),
+              &e);
+    jdt_policy_close(pol);
+}
+END_TEST
+
 START_TEST(solve_no_solution)
 {
     jdt_problem p;
@@ -1584,6 +1687,7 @@ static Suite *errors_suite(void)
     tcase_add_test(tc, solve_cancelled);
     tcase_add_test(tc, solve_failure_keeps_old_file);
     tcase_add_test(tc, solve_no_solution);
+    tcase_add_test(tc, solve_disk_full_and_unwritable);
     tcase_add_test(tc, solve_fails_in_dp);
     suite_add_tcase(s, tc);
 
@@ -1592,6 +1696,7 @@ static Suite *errors_suite(void)
     tcase_add_test(tc, open_missing_and_foreign);
     tcase_add_test(tc, open_corrupted);
     tcase_add_test(tc, trace_bad);
+    tcase_add_test(tc, policy_truncated_or_removed_while_open);
     suite_add_tcase(s, tc);
     return s;
 }

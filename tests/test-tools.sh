@@ -114,6 +114,10 @@ expect "solve --start-theta3 2" 1 "start" "2" "JDT_E_START_OUTSIDE" -- \
     "$SOLVE" --start-theta3 2 -o l.jdtp
 expect "solve --threads -1" 1 "threads" "-1" "JDT_E_THREADS" -- \
     "$SOLVE" "${SMALL[@]}" --threads -1 -q -o l.jdtp
+expect "solve --checkpoint nan" 2 "--checkpoint" "nan" -- \
+    "$SOLVE" "${SMALL[@]}" --checkpoint nan -q -o l.jdtp
+expect "solve --checkpoint x" 2 "--checkpoint" "x" -- \
+    "$SOLVE" "${SMALL[@]}" --checkpoint x -q -o l.jdtp
 expect "solve unwritable -o" 1 "no-such-dir/x.jdtp" "JDT_E_CREATE" -- \
     "$SOLVE" "${SMALL[@]}" -q -o "$W/no-such-dir/x.jdtp"
 mkdir adir
@@ -142,14 +146,15 @@ if [ "$HAVE_PY" = 1 ]; then
     if python3 -c '
 import json, sys
 d = json.load(open("out.txt"))
-assert set(d) == {"policy", "cost0", "seconds", "bytes"}, d
+assert set(d) == {"policy", "cost0", "seconds", "bytes", "resumed_from"}, d
+assert d["resumed_from"] == -1, d
 assert d["policy"] == "f.jdtp", d
 assert isinstance(d["cost0"], (int, float)) and d["cost0"] > 0, d
 assert d["bytes"] == int(sys.argv[1]), d
 ' "$size" 2>err.txt; then
-        ok "solve JSON line has policy, cost0, seconds, bytes"
+        ok "solve JSON line has policy, cost0, seconds, bytes, resumed_from"
     else
-        bad "solve JSON line has policy, cost0, seconds, bytes" "$(cat err.txt)"
+        bad "solve JSON line has policy, cost0, seconds, bytes, resumed_from" "$(cat err.txt)"
     fi
 else
     echo "skip - solve JSON line (no python3)"
@@ -280,6 +285,36 @@ else
         bad "--start-pose before/after --lengths gives the same start tip" \
             "--start-pose first: $tip1" "--lengths first:    $tip2"
     fi
+fi
+
+# SIGINT with --resume keeps the checkpoint; --resume then continues and
+# writes the same bytes as an uninterrupted solve
+MID=(--theta3-n 741 --stages 151 --interp nearest --threads 1)
+"$SOLVE" "${MID[@]}" -q -o whole.jdtp >/dev/null 2>err.txt
+"$SOLVE" "${MID[@]}" -q --resume --checkpoint 0 -o part.jdtp >/dev/null 2>err.txt &
+pid=$!
+for _ in $(seq 1 100); do
+    [ -e .part.jdtp.ckpt ] && break
+    sleep 0.02
+done
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+if [ "$rc" -eq 130 ] && grep -qF -- "--resume" err.txt && [ -e .part.jdtp.partial ] &&
+   [ -e .part.jdtp.ckpt ] && [ ! -e part.jdtp ]; then
+    ok "SIGINT with --resume exits 130 and keeps the checkpoint"
+else
+    bad "SIGINT with --resume exits 130 and keeps the checkpoint" "exit $rc" \
+        "$(ls -A | tr '\n' ' ')" "$(head -c 300 err.txt)"
+fi
+"$SOLVE" "${MID[@]}" -q --resume -o part.jdtp >out.txt 2>err.txt
+rc=$?
+if [ "$rc" -eq 0 ] && cmp -s whole.jdtp part.jdtp && ! grep -q '"resumed_from": -1' out.txt &&
+   [ ! -e .part.jdtp.partial ] && [ ! -e .part.jdtp.ckpt ]; then
+    ok "--resume continues from the checkpoint to the same bytes"
+else
+    bad "--resume continues from the checkpoint to the same bytes" "exit $rc" \
+        "$(cat out.txt)" "$(head -c 300 err.txt)"
 fi
 
 echo "$PASS passed, $FAIL failed"

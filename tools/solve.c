@@ -38,12 +38,18 @@ static const char usage[] =
     "      --a1-min X          feasibility: |a1| >= X (kg m^2)\n"
     "      --terminal-tol X    |dtheta3(T)| <= X (0: half a dtheta3 cell)\n"
     "      --threads N         worker threads (0: all)\n"
+    "      --checkpoint S      make progress durable every S seconds (default\n"
+    "                          60; 0: every stage; < 0: never)\n"
+    "      --resume            continue an interrupted solve of the same\n"
+    "                          problem from its checkpoint (byte-identical\n"
+    "                          result); keep the checkpoint on SIGINT/SIGTERM\n"
     "      --method fast|reference  exact pruning (default) or every control;\n"
     "                          both write the same bytes\n"
     "  -q, --quiet             no progress line\n"
     "  -h, --help              this text\n"
     "\n"
-    "On success prints one JSON line: policy, cost0, seconds, bytes.\n"
+    "On success prints one JSON line: policy, cost0, seconds, bytes,\n"
+    "resumed_from (the stage a --resume continued from, or -1).\n"
     "Exit status: 0 success, 1 solve error, 2 usage error.\n";
 
 typedef struct progress {
@@ -96,6 +102,7 @@ int main(int argc, char **argv)
     progress pr;
     const char *out = NULL, *preset = "paper";
     double cost0, t0, pose[3];
+    int resumed = -1;
     int i, rc, quiet = 0, have_pose = 0;
 
     cli_prog = "jdt-solve";
@@ -177,6 +184,10 @@ int main(int argc, char **argv)
                            : JDT_SOLVE_FAST;
         } else if (!strcmp(a, "--threads")) {
             o.threads = (int)cli_long(a, cli_value(argc, argv, &i));
+        } else if (!strcmp(a, "--checkpoint")) {
+            o.checkpoint_s = cli_double(a, cli_value(argc, argv, &i));
+        } else if (!strcmp(a, "--resume")) {
+            o.resume = 1;
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             quiet = 1;
         } else {
@@ -193,6 +204,7 @@ int main(int argc, char **argv)
             return cli_fail(rc, &e);
         p.start_theta3 = pose[2];
     }
+    o.resumed_from = &resumed;
     pr.on = !quiet && isatty(STDERR_FILENO);
     pr.nodes = (long)p.grid.theta3.n * (long)p.grid.dtheta3.n;
     pr.t0 = t0 = now();
@@ -210,8 +222,14 @@ int main(int argc, char **argv)
         if (pr.on)
             fputc('\n', stderr);
         if (rc == JDT_E_CANCELLED && interrupted) {
-            fprintf(stderr, "%s: interrupted by signal %d; no file written\n",
-                    cli_prog, (int)interrupted);
+            if (o.resume)
+                fprintf(stderr,
+                        "%s: interrupted by signal %d; no file written; "
+                        "checkpoint kept: run again with --resume\n",
+                        cli_prog, (int)interrupted);
+            else
+                fprintf(stderr, "%s: interrupted by signal %d; no file written\n",
+                        cli_prog, (int)interrupted);
             return 128 + (int)interrupted;
         }
         return cli_fail(rc, &e);
@@ -223,8 +241,8 @@ int main(int argc, char **argv)
         cli_json_string(stdout, out);
         printf(", \"cost0\": ");
         cli_json_number(stdout, cost0);
-        printf(", \"seconds\": %.3f, \"bytes\": %.0f}\n", el,
-               stat(out, &st) ? -1.0 : (double)st.st_size);
+        printf(", \"seconds\": %.3f, \"bytes\": %.0f, \"resumed_from\": %d}\n",
+               el, stat(out, &st) ? -1.0 : (double)st.st_size, resumed);
     }
     if (fflush(stdout) || ferror(stdout)) {
         fprintf(stderr, "%s: error: cannot write to standard output\n",

@@ -1,6 +1,10 @@
 /* jdt-trace - follow a policy file from an initial state and print the
  * motion as CSV (default) or JSON, or a one-object JSON summary. */
+#define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+
+#include <signal.h>
+#include <unistd.h>
 
 static const char usage[] =
     "Usage: jdt-trace [OPTION]... FILE\n"
@@ -88,8 +92,30 @@ static void print_summary(const jdt_problem *p, double th, double w,
     }
 }
 
+/* The library checks the file's size before it reads the mapping; a
+ * truncation racing a read can still raise SIGBUS: report it as an error
+ * (exit 1), not a crash.  Only async-signal-safe calls here. */
+static void on_sigbus(int sig)
+{
+    static const char msg[] =
+        "jdt-trace: error: the policy file was truncated while being read "
+        "(SIGBUS); no output is complete\n";
+    (void)sig;
+    if (write(STDERR_FILENO, msg, sizeof msg - 1) < 0) {
+        /* nothing more can be done */
+    }
+    _exit(1);
+}
+
 int main(int argc, char **argv)
 {
+    {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_sigbus;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGBUS, &sa, NULL);
+    }
     const char *file = NULL, *format = "csv";
     int summary = 0, verify = 0, have_th = 0, have_w = 0, i, rc;
     double th = 0.0, w = 0.0;

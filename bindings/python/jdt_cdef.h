@@ -39,6 +39,7 @@
 #define JDT_E_SLAB_CRC ...
 #define JDT_E_ARGUMENT ...
 #define JDT_E_THREADS ...
+#define JDT_E_BUSY ...
 
 typedef struct jdt_error {
     int code;
@@ -120,6 +121,9 @@ typedef struct jdt_solve_options {
     jdt_progress_fn progress;
     void *userdata;
     int method;
+    double checkpoint_s;
+    int resume;
+    int *resumed_from;
 } jdt_solve_options;
 
 void jdt_solve_options_init(jdt_solve_options *o);

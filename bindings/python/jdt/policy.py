@@ -44,7 +44,8 @@ def _jdt_py_progress(userdata, done, total):
 
 
 def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[ProgressFn] = None,
-          threads: int = 0, method: str = "fast") -> "Policy":
+          threads: int = 0, method: str = "fast", resume: bool = False,
+          checkpoint_s: float = 60.0) -> "Policy":
     """Solve `problem` by DP, write the policy file `path`, and open it.
 
     Args:
@@ -58,8 +59,13 @@ def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[Pr
         threads: worker threads, 0 for the OpenMP default.
         method: "fast" (exact pruning) or "reference" (every control); both
             write the same bytes.
+        resume: continue from the newest valid checkpoint of the same problem
+            beside `path` (else start afresh), and keep the checkpoint when
+            cancelled; the result is byte-identical to an uninterrupted solve.
+        checkpoint_s: seconds between checkpoints (0: every stage, < 0: never).
     Returns:
-        the opened :class:`jdt.Policy`.
+        the opened :class:`jdt.Policy`; its ``resumed_from`` is the stage the
+        solve continued from, or -1.
     """
     c = problem._c()
     opts = ffi.new("jdt_solve_options *")
@@ -69,6 +75,10 @@ def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[Pr
     if method not in methods:
         raise ValueError(f"method = {method!r}: must be 'fast' or 'reference'")
     opts.method = methods[method]
+    opts.resume = 1 if resume else 0
+    opts.checkpoint_s = float(checkpoint_s)
+    resumed = ffi.new("int *", -1)
+    opts.resumed_from = resumed
     state = _SolveState(progress)
     handle = ffi.new_handle(state)
     opts.progress = lib._jdt_py_progress
@@ -83,7 +93,9 @@ def solve(problem: Problem, path: Union[str, os.PathLike], progress: Optional[Pr
     if state.exc is not None:
         raise state.exc
     raise_for(rc, err)
-    return Policy.open(path)
+    pol = Policy.open(path)
+    pol.resumed_from = int(resumed[0])
+    return pol
 
 
 class _Mapping:
@@ -112,6 +124,8 @@ class Policy:
         err = ffi.new("jdt_error *")
         raise_for(lib.jdt_policy_problem(mapping.handle, c, err), err)
         self.problem: Problem = Problem._from_c(c)
+        #: the stage a resumed :func:`jdt.solve` continued from; -1 otherwise
+        self.resumed_from: int = -1
 
     @classmethod
     def open(cls, path: Union[str, os.PathLike]) -> "Policy":

@@ -131,6 +131,21 @@ def test_progress_and_cancel(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.jdtp"]
 
 
+def test_resume_after_cancel_is_byte_identical(tmp_path):
+    prob = small_problem()
+    ref = tmp_path / "ref.jdtp"
+    jdt.solve(prob, ref, checkpoint_s=-1).close()
+    out = tmp_path / "r.jdtp"
+    with pytest.raises(jdt.CancelledError):
+        jdt.solve(prob, out, progress=lambda d, t: d >= 4, resume=True, checkpoint_s=0)
+    assert not out.exists()
+    assert (tmp_path / ".r.jdtp.partial").exists() and (tmp_path / ".r.jdtp.ckpt").exists()
+    with jdt.solve(prob, out, resume=True) as pol:
+        assert pol.resumed_from == prob.grid.stages - 4
+    assert out.read_bytes() == ref.read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.jdtp", "ref.jdtp"]
+
+
 def test_keyboard_interrupt_stops_cleanly(tmp_path):
     def boom(done, total):
         if done == 2:
