@@ -32,6 +32,13 @@ if check_dep.found()
   subdir('tests')
 endif
 
+# meson test --setup=sanitize: for a build configured with
+# -Db_sanitize=address,undefined; any report fails the test.
+add_test_setup('sanitize',
+  env: ['ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1',
+        'UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1'],
+  timeout_multiplier: 3)
+
 valgrind = find_program('valgrind', required: false)
 if valgrind.found()
   add_test_setup('valgrind',

@@ -187,6 +187,8 @@ double problem_terminal_tol(const jdt_problem *p);
 
 /* ---- crc32c (crc32c.c) ---- */
 uint32_t crc32c(uint32_t crc, const void *buf, size_t len);
+/* The same function in portable C (what crc32c uses without SSE4.2). */
+uint32_t crc32c_portable(uint32_t crc, const void *buf, size_t len);
 
 /* ---- policy file (policy.c) ---- */
 typedef struct pf_writer pf_writer;

@@ -37,6 +37,14 @@ if get_option('simd').allowed() and host_machine.cpu_family() == 'x86_64'
   if have_avx512
     jdt_c_args += '-DJDT_HAVE_AVX512_KERNEL'
   endif
+  if cc.compiles('''
+    #include <nmmintrin.h>
+    __attribute__((target("sse4.2")))
+    unsigned f(unsigned c, unsigned long long v) { return (unsigned)_mm_crc32_u64(c, v); }
+    int g(void) { return __builtin_cpu_supports("sse4.2"); }
+    ''', name: 'SSE4.2 CRC32 with the target attribute')
+    jdt_c_args += '-DJDT_HAVE_SSE42_CRC'
+  endif
   if have_clones
     jdt_c_args += '-DJDT_HAVE_TARGET_CLONES'
   elif get_option('simd').enabled()

@@ -13,6 +13,12 @@ foreach t : [
   test(t[0], exe, suite: t[1], env: test_env, timeout: 600)
 endforeach
 
+threads_dep = dependency('threads')
+conc_exe = executable('test-concurrency', 'test-concurrency.c',
+  dependencies: [libjdt_dep, check_dep, m_dep, threads_dep])
+test('test-concurrency', conc_exe, suite: 'concurrency', env: test_env,
+  timeout: 600)
+
 # White-box: the kernels against the rule they implement (static library,
 # private header).
 kernel_exe = executable('test-kernel', 'test-kernel.c',
@@ -21,6 +27,26 @@ kernel_exe = executable('test-kernel', 'test-kernel.c',
   link_with: libjdt.get_static_lib(),
   dependencies: [check_dep, m_dep, omp_dep])
 test('test-kernel', kernel_exe, suite: 'kernel', env: test_env, timeout: 600)
+
+# The fuzz harnesses as replay drivers (no libFuzzer): the seed corpus
+# and every regression input must run clean (tools/fuzz does the fuzzing).
+fuzz_policy = executable('fuzz-policy-replay', 'fuzz/fuzz-policy.c',
+  dependencies: [libjdt_dep])
+test('fuzz-policy-replay', fuzz_policy,
+  args: [meson.current_source_dir() / 'fuzz/corpus/policy',
+         meson.current_source_dir() / 'fuzz/regressions/policy'],
+  suite: 'fuzz', timeout: 300)
+cli_fuzz_args = ['-include', meson.current_source_dir() / 'fuzz/cli_fuzz.h']
+cli_solve_fuzz = static_library('cli-solve-fuzz', '../tools/solve.c',
+  c_args: cli_fuzz_args + ['-Dmain=jdt_solve_main'], dependencies: libjdt_dep)
+cli_trace_fuzz = static_library('cli-trace-fuzz', '../tools/trace.c',
+  c_args: cli_fuzz_args + ['-Dmain=jdt_trace_main'], dependencies: libjdt_dep)
+fuzz_cli = executable('fuzz-cli-replay', 'fuzz/fuzz-cli.c',
+  link_with: [cli_solve_fuzz, cli_trace_fuzz], dependencies: [libjdt_dep])
+test('fuzz-cli-replay', fuzz_cli,
+  args: [meson.current_source_dir() / 'fuzz/corpus/cli',
+         meson.current_source_dir() / 'fuzz/regressions/cli'],
+  suite: 'fuzz', timeout: 300)
 
 test('test-tools', find_program('test-tools.sh'),
   args: [jdt_solve_exe, jdt_trace_exe], suite: 'tools', timeout: 300)

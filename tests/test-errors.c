@@ -1188,9 +1188,12 @@ START_TEST(solve_disk_full_and_unwritable)
         signal(SIGXFSZ, SIG_IGN);              /* EFBIG, not a signal */
         if (setrlimit(RLIMIT_FSIZE, &rl))
             _exit(10);
+        jdt_solve_options o;
+        jdt_solve_options_init(&o);
+        o.threads = 1; /* an OpenMP pool does not survive fork() */
         small(&p);
         err_reset(&e);
-        rc = jdt_solve(&p, path, NULL, NULL, &e);
+        rc = jdt_solve(&p, path, &o, NULL, &e);
         if (rc != JDT_E_NOSPACE) {
             fprintf(stderr, "disk-full solve: %d %s\n", rc, e.message);
             _exit(11);

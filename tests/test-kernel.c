@@ -152,11 +152,33 @@ START_TEST(scan_matches_rule)
 }
 END_TEST
 
+/* crc32c (SSE4.2 where the CPU has it) equals the portable code on random
+ * buffers, lengths and alignments, and gives the standard check value. */
+START_TEST(crc32c_same_everywhere)
+{
+    static unsigned char buf[70000];
+    int r;
+    size_t i;
+    ck_assert_uint_eq(crc32c(0, "123456789", 9), 0xE3069283u);
+    ck_assert_uint_eq(crc32c_portable(0, "123456789", 9), 0xE3069283u);
+    for (i = 0; i < sizeof buf; i++)
+        buf[i] = (unsigned char)(urand(0, 256));
+    for (r = 0; r < 3000; r++) {
+        const size_t off = (size_t)urand(0, 16);
+        const size_t len = (size_t)urand(0, r < 2900 ? 64 : 69000);
+        const uint32_t seed = (uint32_t)urand(0, 4294967295.0);
+        ck_assert_uint_eq(crc32c(seed, buf + off, len),
+                          crc32c_portable(seed, buf + off, len));
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("kernel");
     TCase *tc = tcase_create("scan");
     tcase_add_test(tc, scan_matches_rule);
+    tcase_add_test(tc, crc32c_same_everywhere);
     suite_add_tcase(s, tc);
     return test_run(s);
 }

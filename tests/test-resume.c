@@ -304,6 +304,7 @@ START_TEST(one_solve_a_target)
         r.fd = -1;
         r.sleep_ms = 100; /* slow: holds the lock for seconds */
         jdt_solve_options_init(&o);
+        o.threads = 1; /* an OpenMP pool does not survive fork() */
         o.progress = on_progress;
         o.userdata = &r;
         r.resumed = &st;

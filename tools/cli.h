@@ -12,6 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* How a usage error ends the process; the fuzz harness (tests/fuzz)
+ * redefines it to return to the harness instead. */
+#ifndef CLI_EXIT
+#define CLI_EXIT(code) exit(code)
+#endif
+
 static const char *cli_prog = "jdt";
 
 static inline void cli_usage_error(const char *fmt, const char *a, const char *b)
@@ -19,7 +25,7 @@ static inline void cli_usage_error(const char *fmt, const char *a, const char *b
     fprintf(stderr, "%s: ", cli_prog);
     fprintf(stderr, fmt, a, b);
     fprintf(stderr, "\nTry '%s --help'.\n", cli_prog);
-    exit(2);
+    CLI_EXIT(2);
 }
 
 static inline int cli_fail(int rc, const jdt_error *e)

@@ -91,7 +91,7 @@ static int choice(const char *flag, const char *v, const char *a,
         return 1;
     fprintf(stderr, "%s: %s = \"%s\": must be %s or %s\nTry '%s --help'.\n",
             cli_prog, flag, v, a, b, cli_prog);
-    exit(2);
+    CLI_EXIT(2);
 }
 
 int main(int argc, char **argv)
@@ -204,6 +204,15 @@ int main(int argc, char **argv)
             return cli_fail(rc, &e);
         p.start_theta3 = pose[2];
     }
+#ifdef JDT_CLI_PARSE_ONLY
+    /* the fuzz harness: parsing and validation only, no solve */
+    (void)quiet;
+    (void)t0;
+    (void)cost0;
+    (void)resumed;
+    (void)pr;
+    return jdt_problem_validate(&p, &e) ? 1 : 0;
+#endif
     o.resumed_from = &resumed;
     pr.on = !quiet && isatty(STDERR_FILENO);
     pr.nodes = (long)p.grid.theta3.n * (long)p.grid.dtheta3.n;

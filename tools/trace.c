@@ -157,6 +157,9 @@ int main(int argc, char **argv)
     }
     if (!file)
         cli_usage_error("missing policy FILE%s%s", "", "");
+#ifdef JDT_CLI_PARSE_ONLY
+    return 0; /* the fuzz harness: parsing only */
+#endif
     if ((rc = jdt_policy_open(file, &pol, &e)))
         return cli_fail(rc, &e);
     if (verify && (rc = jdt_policy_verify(pol, &e))) {
