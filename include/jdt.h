@@ -410,6 +410,41 @@ JDT_EXPORT int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                          jdt_trace_row *rows, size_t nrows,
                          jdt_trace_summary *summary, jdt_error *err);
 
+/* ------------------------------------------------------------------------ */
+/* Real-time query                                                          */
+/* ------------------------------------------------------------------------ */
+
+/* The policy's command at one instant, for a controller. */
+typedef struct jdt_command {
+    int32_t stage;     /* the stage read: floor(t / dt), in [0, N-1] */
+    double tau3;       /* optimal joint-3 torque (N m): the policy's lookup
+                          mode (nearest node, or the controls of the four
+                          bracketing nodes interpolated); at stage N-2 the
+                          exact minimum into the terminal set, as jdt_trace */
+    double theta[3];   /* reference joint angles at (t, theta3) */
+    double dtheta[3];  /* reference joint rates at (t, theta3, dtheta3) */
+    double ddtheta[3]; /* reference joint accelerations under tau3 */
+    double tau[3];     /* model torques of that motion (tau[2] = tau3) */
+    double tau_d[3];   /* their disturbance part (what independent-joint
+                          loops with constant inertia cannot see) */
+} jdt_command;
+
+/* The optimal tau3 at time t from the measured (theta3, dtheta3), with the
+ * dependent joints' references and feedforward torques from the model.
+ * Real-time safe: no allocation, no lock, no system call; it reads four
+ * int16 of the mapping at most, solves one closed-form IK and evaluates the
+ * affine dynamics: constant time, except at stage N-2, where it scans the
+ * controls into the terminal set (n_tau3 IKs).  Unlike jdt_trace it does
+ * not re-check the file's size (a system call): lock the file against
+ * truncation, or call jdt_policy_verify() at start-up.
+ * Errors: JDT_E_NULL; JDT_E_ARGUMENT (t, theta3 or dtheta3 not finite, or t
+ * outside [0, duration]); JDT_E_START_OUTSIDE (the state is outside the
+ * grid); JDT_E_INFEASIBLE (no IK, near-singular, |a1| < a1_min, or no
+ * admissible control at that state). */
+JDT_EXPORT int jdt_policy_query(const jdt_policy *pol, double t,
+                                double theta3, double dtheta3,
+                                jdt_command *out, jdt_error *err);
+
 /* Number of rows jdt_trace() writes (the number of stages); 0 if pol NULL. */
 JDT_EXPORT size_t jdt_policy_stages(const jdt_policy *pol);
 

@@ -230,6 +230,7 @@ struct jdt_policy {
     double cost_start; /* DP cost-to-go at the problem's start */
     uint32_t crc_table_crc, cost0_crc;
     int fd; /* kept open to check the size before each access */
+    task_ctx task; /* the model, for jdt_policy_query */
 };
 
 /* JDT_E_FILE_SIZE if the file behind pol is now shorter than its mapping

@@ -891,6 +891,7 @@ int jdt_policy_open(const char *path, jdt_policy **out, jdt_error *err)
      * its size (a truncated mapping would raise SIGBUS) */
     pol->fd = fd;
     pol->problem = m.p;
+    task_ctx_init(&pol->task, &pol->problem);
     pol->map = map;
     pol->map_len = (size_t)m.L.file_size;
     pol->controls =

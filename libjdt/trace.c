@@ -214,3 +214,70 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
         *summary = s;
     return JDT_OK;
 }
+
+int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
+                     double dtheta3, jdt_command *out, jdt_error *err)
+{
+    const jdt_problem *p;
+    const jdt_grid *g;
+    task_row r;
+    task_state st;
+    double dt, tau3 = 0.0, alpha, pos;
+    int32_t N, k;
+    int q;
+    if (!pol || !out)
+        return err_set(err, JDT_E_NULL, "%s is NULL", pol ? "out" : "policy");
+    p = &pol->problem;
+    g = &p->grid;
+    if (!isfinite(t) || !isfinite(theta3) || !isfinite(dtheta3))
+        return err_set(err, JDT_E_ARGUMENT,
+                       "t = %.17g, theta3 = %.17g, dtheta3 = %.17g: must be "
+                       "finite",
+                       t, theta3, dtheta3);
+    if (t < 0.0 || t > p->path.duration)
+        return err_set(err, JDT_E_ARGUMENT,
+                       "t = %.17g s: outside the motion [0, %.17g]", t,
+                       p->path.duration);
+    if (theta3 < g->theta3.min || theta3 > g->theta3.max ||
+        dtheta3 < g->dtheta3.min || dtheta3 > g->dtheta3.max)
+        return err_set(err, JDT_E_START_OUTSIDE,
+                       "(theta3, dtheta3) = (%.17g, %.17g) lies outside the "
+                       "grid [%.17g, %.17g] x [%.17g, %.17g]",
+                       theta3, dtheta3, g->theta3.min, g->theta3.max,
+                       g->dtheta3.min, g->dtheta3.max);
+    N = g->stages;
+    dt = p->path.duration / (double)(N - 1);
+    /* the stage whose interval holds t; a t within 1e-9 of a stage time
+     * (rounding) belongs to that stage */
+    pos = t / dt;
+    k = (int32_t)(pos + 1e-9);
+    if (k > N - 1)
+        k = N - 1;
+    if (!task_row_eval(&pol->task, t, theta3, &r))
+        return err_set(err, JDT_E_INFEASIBLE,
+                       "t = %.17g s: theta3 = %.17g is infeasible (%s)", t,
+                       theta3,
+                       !r.ik ? "no inverse kinematics"
+                       : fabs(r.sin_psi) < p->sing_min ? "near-singular"
+                                                       : "|a1| < a1_min");
+    task_state_eval(&pol->task, &r, dtheta3, &st);
+    if (!(k == N - 2 && final_tau3(&pol->task, p, &r, &st, theta3, dtheta3,
+                                   &tau3)) &&
+        !policy_tau3(pol, k, theta3, dtheta3, &tau3))
+        return err_set(err, JDT_E_INFEASIBLE,
+                       "stage %ld (t = %.17g s): the policy has no admissible "
+                       "control at (theta3, dtheta3) = (%.17g, %.17g)",
+                       (long)k, t, theta3, dtheta3);
+    alpha = control_alpha(tau3, st.a0, 1.0 / r.a1);
+    out->stage = k;
+    out->tau3 = tau3;
+    for (q = 0; q < 3; q++) {
+        const double f = q < 2 ? r.f[q] : 1.0;
+        out->theta[q] = r.theta[q];
+        out->dtheta[q] = st.dtheta[q];
+        out->ddtheta[q] = st.ddtheta0[q] + f * alpha;
+        out->tau[q] = st.tau0[q] + r.tau1[q] * alpha;
+        out->tau_d[q] = st.taud0[q] + r.taud1[q] * alpha;
+    }
+    return JDT_OK;
+}

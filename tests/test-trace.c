@@ -92,6 +92,26 @@ static void check_trace(const jdt_policy *pol, double th0, double w0)
     }
     ck_assert(fabs(sum - s.traced_cost) <= 1e-9 * fmax(1, sum));
     ck_assert(isfinite(s.dp_cost));
+    /* the real-time query at each traced state gives that row's command
+     * bit for bit, and stays at stage k anywhere inside its interval */
+    for (k = 0; k + 1 < n; k++) {
+        const jdt_trace_row *r = rows + k;
+        jdt_command c;
+        int q;
+        rc = jdt_policy_query(pol, r->t, r->theta[2], r->dtheta[2], &c, &e);
+        ck_assert_msg(rc == JDT_OK, "query at stage %zu: %s", k, e.message);
+        ck_assert_int_eq(c.stage, (int)k);
+        for (q = 0; q < 3; q++) {
+            ck_assert(c.theta[q] == r->theta[q] && c.dtheta[q] == r->dtheta[q]);
+            ck_assert(c.ddtheta[q] == r->ddtheta[q] && c.tau[q] == r->tau[q]);
+            ck_assert(c.tau_d[q] == r->tau_d[q]);
+        }
+        ck_assert(fabs(c.tau3 - r->tau[2]) <= 1e-9 * fmax(1, fabs(c.tau3)));
+        rc = jdt_policy_query(pol, r->t + 0.7 * dt, r->theta[2], r->dtheta[2],
+                              &c, &e);
+        if (rc == JDT_OK) /* the path moved on: theta3 may be infeasible */
+            ck_assert_int_eq(c.stage, (int)k);
+    }
     free(rows);
 }
 
@@ -129,6 +149,41 @@ START_TEST(properties)
 {
     const int interp = _i & 1, criterion = (_i >> 1) & 1, profile = _i >> 2;
     solve_and_check(interp, criterion, profile);
+}
+END_TEST
+
+START_TEST(query_errors)
+{
+    jdt_problem p;
+    jdt_policy *pol;
+    jdt_command c;
+    jdt_error e;
+    char path[300];
+    small_problem(&p, JDT_INTERP_BILINEAR, JDT_CRITERION_P1, JDT_PROFILE_QUINTIC);
+    snprintf(path, sizeof path, "%s/q.jdtp", tmpdir);
+    ck_assert_int_eq(jdt_solve(&p, path, NULL, NULL, NULL), JDT_OK);
+    ck_assert_int_eq(jdt_policy_open(path, &pol, NULL), JDT_OK);
+    ck_assert_int_eq(jdt_policy_query(NULL, 0, 0.5, 0, &c, &e), JDT_E_NULL);
+    ck_assert_int_eq(jdt_policy_query(pol, 0, 0.5, 0, NULL, &e), JDT_E_NULL);
+    ck_assert_int_eq(jdt_policy_query(pol, NAN, 0.5, 0, &c, &e), JDT_E_ARGUMENT);
+    ck_assert_ptr_nonnull(strstr(e.message, "nan"));
+    ck_assert_int_eq(jdt_policy_query(pol, -0.1, 0.5, 0, &c, &e), JDT_E_ARGUMENT);
+    ck_assert_ptr_nonnull(strstr(e.message, "-0.1"));
+    ck_assert_int_eq(jdt_policy_query(pol, 2.0, 0.5, 0, &c, &e), JDT_E_ARGUMENT);
+    ck_assert_int_eq(jdt_policy_query(pol, 0, 2.0, 0, &c, &e),
+                     JDT_E_START_OUTSIDE);
+    ck_assert_int_eq(jdt_policy_query(pol, 0, 0.5, 9.0, &c, &e),
+                     JDT_E_START_OUTSIDE);
+    /* the a1 sign-change band at t = 0 is infeasible (test-task) */
+    ck_assert_int_eq(jdt_policy_query(pol, 0, 0.996, 0, &c, &e),
+                     JDT_E_INFEASIBLE);
+    ck_assert_ptr_nonnull(strstr(e.message, "a1"));
+    ck_assert_int_eq(jdt_policy_query(pol, p.path.duration, p.start_theta3, 0,
+                                      &c, &e) == JDT_OK ||
+                         e.code == JDT_E_INFEASIBLE,
+                     1);
+    jdt_policy_close(pol);
+    unlink(path);
 }
 END_TEST
 
@@ -211,6 +266,7 @@ int main(void)
     suite_add_tcase(s, tc);
     tc = tcase_create("file");
     tcase_add_test(tc, roundtrip_bit_identical);
+    tcase_add_test(tc, query_errors);
     tcase_add_test(tc, replace_existing);
     suite_add_tcase(s, tc);
     rc = test_run(s);

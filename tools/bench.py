@@ -142,6 +142,8 @@ def main() -> int:
     ap.add_argument("--huge-theta3-n", type=int, default=444301)
     ap.add_argument("--huge-interp", default="bilinear")
     ap.add_argument("--keep-huge", action="store_true")
+    ap.add_argument("--queries", type=int, default=1000000,
+                    help="jdt_policy_query calls timed by jdt-bench-query")
     a = ap.parse_args()
     solve = f"{a.bin}/jdt-solve"
     outdir = Path(a.out)
@@ -173,6 +175,12 @@ def main() -> int:
                      kernel=kernel, pairs_per_s=pairs / r["wall_s"])
             results.append(r)
             print(json.dumps(r), file=sys.stderr)
+        # real-time query latency on the last policy (bilinear, P1)
+        import subprocess
+        q = subprocess.run([str(Path(solve).parent / "jdt-bench-query"), str(Path(tmp) / "b.jdtp"),
+                            str(a.queries)], check=True, capture_output=True, text=True)
+        query = json.loads(q.stdout)
+        print(json.dumps(query), file=sys.stderr)
 
     peer = None if a.no_numpy else numpy_peer(solve, outdir, a.numpy_theta3_n, a.numpy_stages)
 
@@ -194,6 +202,11 @@ def main() -> int:
         lines.append(f"| {r['interp']} | {r['criterion']} | {r['method']} | {r['kernel']} | "
                      f"{r['threads']} | {r['wall_s']:.2f} | {r['pairs_per_s']:.3g} | {vs_ref} | "
                      f"{vs_one} | {r['peak_rss_anon_mib']:.1f} | {r['peak_rss_mib']:.1f} |")
+    lines += ["", f"jdt_policy_query ({query['interp']} policy of this grid, {query['queries']} "
+              f"queries at random times and states near the traced motion): median "
+              f"{query['median_ns']} ns, 99th percentile {query['p99_ns']} ns, 99.9th percentile "
+              f"{query['p999_ns']} ns, max {query['max_ns']} ns; the clock itself costs "
+              f"{query['clock_median_ns']} ns; {query['errors']} queries returned an error."]
     if peer:
         lines += ["", f"numpy peer (nearest, P1) on {peer['grid']}, {peer['pairs']:.3g} pairs:", "",
                   "| solver | wall (s) | pairs/s | vs numpy |", "|---|---:|---:|---:|"]
@@ -206,7 +219,8 @@ def main() -> int:
     print(text)
     (outdir / "bench.json").write_text(json.dumps(
         {"grid": {"theta3_n": nth, "dtheta3_n": nw, "tau3_n": nu, "stages": stages},
-         "pairs": pairs, "results": results, "numpy_peer": peer}, indent=2) + "\n")
+         "pairs": pairs, "results": results, "query": query, "numpy_peer": peer},
+        indent=2) + "\n")
     (outdir / "bench.md").write_text(text + "\n")
     print(f"\nwrote {outdir}/bench.json and bench.md")
     return 0

@@ -141,6 +141,17 @@ int jdt_policy_controls(const jdt_policy *pol, const int16_t **data,
 int jdt_policy_cost0(const jdt_policy *pol, double theta3, double dtheta3,
                      double *cost, jdt_error *err);
 size_t jdt_policy_stages(const jdt_policy *pol);
+typedef struct jdt_command {
+    int32_t stage;
+    double tau3;
+    double theta[3];
+    double dtheta[3];
+    double ddtheta[3];
+    double tau[3];
+    double tau_d[3];
+} jdt_command;
+int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
+                     double dtheta3, jdt_command *out, jdt_error *err);
 
 typedef struct jdt_trace_row {
     double t;

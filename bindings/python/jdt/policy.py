@@ -199,14 +199,35 @@ class Policy:
             if not a.min <= v <= a.max:
                 raise ERRORS[lib.JDT_E_START_OUTSIDE](
                     lib.JDT_E_START_OUTSIDE, f"{name} = {v!r}: outside [{a.min!r}, {a.max!r}]")
-        i = int(round((theta3 - g.theta3.min) / ((g.theta3.max - g.theta3.min) / (g.theta3.n - 1))))
-        j = int(round((dtheta3 - g.dtheta3.min) / ((g.dtheta3.max - g.dtheta3.min) / (g.dtheta3.n - 1))))
+        # the library's nearest node: trunc((x - min) * (1 / step) + 0.5)
+        i = int((theta3 - g.theta3.min) * (1.0 / ((g.theta3.max - g.theta3.min) / (g.theta3.n - 1)))
+                + 0.5)
+        j = int((dtheta3 - g.dtheta3.min)
+                * (1.0 / ((g.dtheta3.max - g.dtheta3.min) / (g.dtheta3.n - 1))) + 0.5)
         c = int(self.controls[stage, min(i, g.theta3.n - 1), min(j, g.dtheta3.n - 1)])
         if c < 0:
             raise ERRORS[lib.JDT_E_INFEASIBLE](
                 lib.JDT_E_INFEASIBLE, f"stage {stage}: no admissible control at "
                 f"(theta3, dtheta3) = ({theta3!r}, {dtheta3!r})")
         return g.tau3.min + c * (g.tau3.max - g.tau3.min) / (g.tau3.n - 1)
+
+    def query(self, t: float, theta3: float, dtheta3: float) -> dict:
+        """The controller's command at time t from a measured state.
+
+        Returns a dict: ``stage``, ``tau3`` (the policy's optimal joint-3
+        torque, in its lookup mode), and 3-tuples ``theta``, ``dtheta``,
+        ``ddtheta`` (references), ``tau`` and ``tau_d`` (model feedforward
+        torques and their disturbance part).  Raises the library's errors
+        (:class:`jdt.ArgumentError`, :class:`jdt.StartOutsideError`,
+        :class:`jdt.InfeasibleError`).
+        """
+        h = self._h()
+        c = ffi.new("jdt_command *")
+        err = ffi.new("jdt_error *")
+        raise_for(lib.jdt_policy_query(h, float(t), float(theta3), float(dtheta3), c, err), err)
+        return {"stage": int(c.stage), "tau3": float(c.tau3),
+                "theta": tuple(c.theta), "dtheta": tuple(c.dtheta),
+                "ddtheta": tuple(c.ddtheta), "tau": tuple(c.tau), "tau_d": tuple(c.tau_d)}
 
     def cost0(self, theta3: float, dtheta3: float) -> float:
         """The DP's cost-to-go at stage 0 at (theta3, dtheta3) (+inf if none)."""

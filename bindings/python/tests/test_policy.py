@@ -56,6 +56,21 @@ def test_trajectory_fields(policy_file):
     assert tr.theta[0, 2] == pol.problem.start[0]
 
 
+def test_query_reproduces_the_trace(policy_file):
+    with jdt.Policy.open(policy_file) as pol:
+        tr = pol.trace()
+        for k in range(0, len(tr) - 1, 7):
+            c = pol.query(tr.t[k], tr.theta[k, 2], tr.dtheta[k, 2])
+            assert c["stage"] == k
+            assert c["theta"] == tuple(tr.theta[k]) and c["ddtheta"] == tuple(tr.ddtheta[k])
+            assert c["tau"] == tuple(tr.tau[k]) and c["tau_d"] == tuple(tr.tau_d[k])
+            assert abs(c["tau3"] - tr.tau[k, 2]) < 1e-9
+        with pytest.raises(jdt.StartOutsideError):
+            pol.query(0.0, 5.0, 0.0)
+        with pytest.raises(jdt.ArgumentError):
+            pol.query(-1.0, tr.theta[0, 2], 0.0)
+
+
 def test_controls_view_no_copy(policy_file):
     pol = jdt.Policy.open(policy_file)
     g = pol.problem.grid
