@@ -324,6 +324,11 @@ int terminal_ok(const jdt_problem *p, double hth, double tol, double th,
                 double w, int (*feas)(const void *ud, int32_t i),
                 const void *ud);
 
+/* JDT_E_START_OUTSIDE (naming the state and the box) unless the finite
+ * state (theta3, dtheta3) lies in the grid's box. */
+int grid_check_state(const jdt_grid *g, double theta3, double dtheta3,
+                     jdt_error *err);
+
 /* Cost table lookup (row-major [n_theta][n_w]) with the inf rule: a corner
  * with zero weight is ignored, any other infinite corner gives +inf.
  * Inline: it is the solver's innermost call. */

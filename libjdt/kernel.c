@@ -78,6 +78,23 @@ void kern_states(const task_ctx *c, const task_row *r, int criterion,
     }
 }
 
+/* One control: P, and the successor clamped into the box (xc, yc);
+ * returns whether it lies in the box.  The expressions of node_cost. */
+static inline int successor(double tau, double a0, double ia1, double q0,
+                            double q1, double q2, double thw, double w,
+                            double dt, double h2, double thmin, double thmax,
+                            double wmin, double wmax, double *P, double *xc,
+                            double *yc)
+{
+    const double alpha = (tau - a0) * ia1;
+    const double th2 = thw + alpha * h2;
+    const double w2 = w + alpha * dt;
+    *P = q0 + alpha * (q1 + alpha * q2);
+    *xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
+    *yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
+    return (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) & (w2 <= wmax);
+}
+
 KERN_CLONES
 static void costs(const kern_grid *K, const double *restrict V,
                   const kern_node *nd, int32_t lo, int32_t hi,
@@ -95,14 +112,10 @@ static void costs(const kern_grid *K, const double *restrict V,
     int32_t u;
     if (K->interp == JDT_INTERP_NEAREST) {
         for (u = lo; u <= hi; u++) {
-            const double alpha = (tau[u] - a0) * ia1;
-            const double P = q0 + alpha * (q1 + alpha * q2);
-            const double th2 = thw + alpha * h2;
-            const double w2 = w + alpha * dt;
-            const int in = (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) &
-                           (w2 <= wmax);
-            const double xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
-            const double yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
+            double P, xc, yc;
+            const int in = successor(tau[u], a0, ia1, q0, q1, q2, thw, w, dt,
+                                     h2, thmin, thmax, wmin, wmax, &P, &xc,
+                                     &yc);
             int32_t i = (int32_t)((xc - thmin) * ihth + 0.5);
             int32_t j = (int32_t)((yc - wmin) * ihw + 0.5);
             double v;
@@ -114,14 +127,10 @@ static void costs(const kern_grid *K, const double *restrict V,
     } else {
         const int32_t nth2 = K->nth - 2, nw2 = K->nw - 2;
         for (u = lo; u <= hi; u++) {
-            const double alpha = (tau[u] - a0) * ia1;
-            const double P = q0 + alpha * (q1 + alpha * q2);
-            const double th2 = thw + alpha * h2;
-            const double w2 = w + alpha * dt;
-            const int in = (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) &
-                           (w2 <= wmax);
-            const double xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
-            const double yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
+            double P, xc, yc;
+            const int in = successor(tau[u], a0, ia1, q0, q1, q2, thw, w, dt,
+                                     h2, thmin, thmax, wmin, wmax, &P, &xc,
+                                     &yc);
             const double ux = (xc - thmin) * ihth, uy = (yc - wmin) * ihw;
             int32_t i = (int32_t)ux, j = (int32_t)uy;
             int32_t o;

@@ -32,6 +32,31 @@ TGT static int32_t reduce(__m512d vmin, __m512d vidx, double *best)
     return (int32_t)_mm512_mask_reduce_min_pd(at, vidx);
 }
 
+/* The node's constants, broadcast. */
+typedef struct bcast {
+    __m512d thmin, thmax, wmin, wmax, dt, h2, thw, w, a0, ia1, q0, q1, q2;
+} bcast;
+
+/* Eight controls from tau (lanes in m): P and the successor (th2, w2);
+ * returns the lanes of m whose successor lies in the box. */
+TGT static inline __mmask8 lanes(const double *tau, __mmask8 m,
+                                 const bcast *c, __m512d *P, __m512d *th2,
+                                 __m512d *w2)
+{
+    const __m512d t = _mm512_maskz_loadu_pd(m, tau);
+    const __m512d alpha = _mm512_mul_pd(_mm512_sub_pd(t, c->a0), c->ia1);
+    __mmask8 in = m;
+    *P = _mm512_add_pd(
+        c->q0, _mm512_mul_pd(alpha, _mm512_add_pd(c->q1, _mm512_mul_pd(alpha, c->q2))));
+    *th2 = _mm512_add_pd(c->thw, _mm512_mul_pd(alpha, c->h2));
+    *w2 = _mm512_add_pd(c->w, _mm512_mul_pd(alpha, c->dt));
+    in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmin, _CMP_GE_OQ);
+    in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmax, _CMP_LE_OQ);
+    in = _mm512_mask_cmp_pd_mask(in, *w2, c->wmin, _CMP_GE_OQ);
+    in = _mm512_mask_cmp_pd_mask(in, *w2, c->wmax, _CMP_LE_OQ);
+    return in;
+}
+
 TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                              const kern_node *nd, int32_t lo, int32_t hi,
                              double *best)
@@ -52,7 +77,22 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
     __m512d uvec = _mm512_add_pd(_mm512_set1_pd((double)lo),
                                  _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7));
     __m512d vmin = inf, vidx = _mm512_set1_pd(-1.0);
+    bcast c;
     int32_t u;
+
+    c.thmin = thmin;
+    c.thmax = thmax;
+    c.wmin = wmin;
+    c.wmax = wmax;
+    c.dt = dt;
+    c.h2 = h2;
+    c.thw = thw;
+    c.w = w;
+    c.a0 = a0;
+    c.ia1 = ia1;
+    c.q0 = q0;
+    c.q1 = q1;
+    c.q2 = q2;
 
     if (K->interp == JDT_INTERP_NEAREST) {
         const __m256i nth1 = _mm256_set1_epi32(K->nth - 1);
@@ -61,20 +101,12 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
             const int32_t left = hi - u + 1;
             const __mmask8 m = left >= 8 ? (__mmask8)0xff
                                          : (__mmask8)((1u << left) - 1u);
-            const __m512d tau = _mm512_maskz_loadu_pd(m, K->tau + u);
-            const __m512d alpha = _mm512_mul_pd(_mm512_sub_pd(tau, a0), ia1);
-            const __m512d P = _mm512_add_pd(
-                q0, _mm512_mul_pd(alpha, _mm512_add_pd(q1, _mm512_mul_pd(alpha, q2))));
-            const __m512d th2 = _mm512_add_pd(thw, _mm512_mul_pd(alpha, h2));
-            const __m512d w2 = _mm512_add_pd(w, _mm512_mul_pd(alpha, dt));
-            __mmask8 in = m;
+            __m512d P, th2, w2;
+            const __mmask8 in0 = lanes(K->tau + u, m, &c, &P, &th2, &w2);
+            const __mmask8 in = in0;
             __m256i i, j, o;
             __m512d v, cost;
             __mmask8 lt;
-            in = _mm512_mask_cmp_pd_mask(in, th2, thmin, _CMP_GE_OQ);
-            in = _mm512_mask_cmp_pd_mask(in, th2, thmax, _CMP_LE_OQ);
-            in = _mm512_mask_cmp_pd_mask(in, w2, wmin, _CMP_GE_OQ);
-            in = _mm512_mask_cmp_pd_mask(in, w2, wmax, _CMP_LE_OQ);
             /* in-box lanes: x >= min, so the position is >= 0 */
             i = _mm512_cvttpd_epi32(_mm512_add_pd(
                 _mm512_mul_pd(_mm512_sub_pd(th2, thmin), ihth), half));
@@ -98,19 +130,12 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
             const int32_t left = hi - u + 1;
             const __mmask8 m = left >= 8 ? (__mmask8)0xff
                                          : (__mmask8)((1u << left) - 1u);
-            const __m512d tau = _mm512_maskz_loadu_pd(m, K->tau + u);
-            const __m512d alpha = _mm512_mul_pd(_mm512_sub_pd(tau, a0), ia1);
-            const __m512d P = _mm512_add_pd(
-                q0, _mm512_mul_pd(alpha, _mm512_add_pd(q1, _mm512_mul_pd(alpha, q2))));
-            const __m512d th2 = _mm512_add_pd(thw, _mm512_mul_pd(alpha, h2));
-            const __m512d w2 = _mm512_add_pd(w, _mm512_mul_pd(alpha, dt));
-            __mmask8 in = m, lt;
+            __m512d P, th2, w2;
+            const __mmask8 in0 = lanes(K->tau + u, m, &c, &P, &th2, &w2);
+            const __mmask8 in = in0;
+            __mmask8 lt;
             __m512d ux, uy, fx, fy, r00, r01, r10, r11, a, b, v, cost, omfx, omfy;
             __m256i i, j, o, o1;
-            in = _mm512_mask_cmp_pd_mask(in, th2, thmin, _CMP_GE_OQ);
-            in = _mm512_mask_cmp_pd_mask(in, th2, thmax, _CMP_LE_OQ);
-            in = _mm512_mask_cmp_pd_mask(in, w2, wmin, _CMP_GE_OQ);
-            in = _mm512_mask_cmp_pd_mask(in, w2, wmax, _CMP_LE_OQ);
             ux = _mm512_mul_pd(_mm512_sub_pd(th2, thmin), ihth);
             uy = _mm512_mul_pd(_mm512_sub_pd(w2, wmin), ihw);
             i = _mm512_cvttpd_epi32(ux);

@@ -20,3 +20,16 @@ int terminal_ok(const jdt_problem *p, double hth, double tol, double th,
         return 1;
     }
 }
+
+int grid_check_state(const jdt_grid *g, double theta3, double dtheta3,
+                     jdt_error *err)
+{
+    if (theta3 < g->theta3.min || theta3 > g->theta3.max ||
+        dtheta3 < g->dtheta3.min || dtheta3 > g->dtheta3.max)
+        return err_set(err, JDT_E_START_OUTSIDE,
+                       "(theta3, dtheta3) = (%.17g, %.17g) lies outside the "
+                       "grid [%.17g, %.17g] x [%.17g, %.17g]",
+                       theta3, dtheta3, g->theta3.min, g->theta3.max,
+                       g->dtheta3.min, g->dtheta3.max);
+    return JDT_OK;
+}

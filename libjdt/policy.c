@@ -1005,13 +1005,8 @@ int jdt_policy_cost0(const jdt_policy *pol, double theta3, double dtheta3,
         return err_set(err, JDT_E_ARGUMENT,
                        "(theta3, dtheta3) = (%.17g, %.17g): must be finite",
                        theta3, dtheta3);
-    if (theta3 < g->theta3.min || theta3 > g->theta3.max ||
-        dtheta3 < g->dtheta3.min || dtheta3 > g->dtheta3.max)
-        return err_set(err, JDT_E_START_OUTSIDE,
-                       "(theta3, dtheta3) = (%.17g, %.17g) lies outside the "
-                       "grid [%.17g, %.17g] x [%.17g, %.17g]",
-                       theta3, dtheta3, g->theta3.min, g->theta3.max,
-                       g->dtheta3.min, g->dtheta3.max);
+    if ((rc = grid_check_state(g, theta3, dtheta3, err)))
+        return rc;
     *cost = lookup_cost(pol->cost0, &g->theta3, axis_step(&g->theta3),
                         &g->dtheta3, axis_step(&g->dtheta3),
                         pol->problem.interp, theta3, dtheta3);

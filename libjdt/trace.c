@@ -112,6 +112,30 @@ static int final_tau3(const task_ctx *c, const jdt_problem *p,
     return best < INFINITY;
 }
 
+/* The motion and torques of control alpha at a row and state. */
+static void motion_of(const task_row *r, const task_state *st, double alpha,
+                      double theta[3], double dtheta[3], double ddtheta[3],
+                      double tau[3], double tau_d[3])
+{
+    int q;
+    for (q = 0; q < 3; q++) {
+        const double f = q < 2 ? r->f[q] : 1.0;
+        theta[q] = r->theta[q];
+        dtheta[q] = st->dtheta[q];
+        ddtheta[q] = st->ddtheta0[q] + f * alpha;
+        tau[q] = st->tau0[q] + r->tau1[q] * alpha;
+        tau_d[q] = st->taud0[q] + r->taud1[q] * alpha;
+    }
+}
+
+/* Why a row is infeasible, for messages. */
+static const char *row_reason(const task_row *r, const jdt_problem *p)
+{
+    return !r->ik ? "no inverse kinematics"
+           : fabs(r->sin_psi) < p->sing_min ? "near-singular"
+                                            : "|a1| < a1_min";
+}
+
 int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
               jdt_trace_row *rows, size_t nrows, jdt_trace_summary *summary,
               jdt_error *err)
@@ -150,10 +174,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
             return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
                            "stage %ld (t = %.17g s): theta3 = %.17g is "
                            "infeasible (%s)",
-                           (long)k, t, th,
-                           !r.ik ? "no inverse kinematics"
-                           : fabs(r.sin_psi) < p->sing_min ? "near-singular"
-                                                           : "|a1| < a1_min");
+                           (long)k, t, th, row_reason(&r, p));
         if (k == 0 && !(s.dp_cost < INFINITY))
             return err_set(err, JDT_E_NO_SOLUTION,
                            "no admissible motion from (theta3, dtheta3) = "
@@ -170,13 +191,9 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
         alpha = control_alpha(tau3, st.a0, 1.0 / r.a1);
         R->t = t;
         R->P1 = R->P2 = 0.0;
+        motion_of(&r, &st, alpha, R->theta, R->dtheta, R->ddtheta, R->tau,
+                  R->tau_d);
         for (q = 0; q < 3; q++) {
-            const double f = q < 2 ? r.f[q] : 1.0;
-            R->theta[q] = r.theta[q];
-            R->dtheta[q] = st.dtheta[q];
-            R->ddtheta[q] = st.ddtheta0[q] + f * alpha;
-            R->tau[q] = st.tau0[q] + r.tau1[q] * alpha;
-            R->tau_d[q] = st.taud0[q] + r.taud1[q] * alpha;
             R->P1 += R->tau_d[q] * R->tau_d[q];
             R->P2 += R->tau[q] * R->tau[q];
             if (fabs(st.dtheta[q]) > s.max_abs_dtheta[q])
@@ -224,7 +241,7 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
     task_state st;
     double dt, tau3 = 0.0, alpha, pos;
     int32_t N, k;
-    int q;
+    int rc;
     if (!pol || !out)
         return err_set(err, JDT_E_NULL, "%s is NULL", pol ? "out" : "policy");
     p = &pol->problem;
@@ -238,13 +255,8 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
         return err_set(err, JDT_E_ARGUMENT,
                        "t = %.17g s: outside the motion [0, %.17g]", t,
                        p->path.duration);
-    if (theta3 < g->theta3.min || theta3 > g->theta3.max ||
-        dtheta3 < g->dtheta3.min || dtheta3 > g->dtheta3.max)
-        return err_set(err, JDT_E_START_OUTSIDE,
-                       "(theta3, dtheta3) = (%.17g, %.17g) lies outside the "
-                       "grid [%.17g, %.17g] x [%.17g, %.17g]",
-                       theta3, dtheta3, g->theta3.min, g->theta3.max,
-                       g->dtheta3.min, g->dtheta3.max);
+    if ((rc = grid_check_state(g, theta3, dtheta3, err)))
+        return rc;
     N = g->stages;
     dt = p->path.duration / (double)(N - 1);
     /* the stage whose interval holds t; a t within 1e-9 of a stage time
@@ -256,10 +268,7 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
     if (!task_row_eval(&pol->task, t, theta3, &r))
         return err_set(err, JDT_E_INFEASIBLE,
                        "t = %.17g s: theta3 = %.17g is infeasible (%s)", t,
-                       theta3,
-                       !r.ik ? "no inverse kinematics"
-                       : fabs(r.sin_psi) < p->sing_min ? "near-singular"
-                                                       : "|a1| < a1_min");
+                       theta3, row_reason(&r, p));
     task_state_eval(&pol->task, &r, dtheta3, &st);
     if (!(k == N - 2 && final_tau3(&pol->task, p, &r, &st, theta3, dtheta3,
                                    &tau3)) &&
@@ -271,13 +280,7 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
     alpha = control_alpha(tau3, st.a0, 1.0 / r.a1);
     out->stage = k;
     out->tau3 = tau3;
-    for (q = 0; q < 3; q++) {
-        const double f = q < 2 ? r.f[q] : 1.0;
-        out->theta[q] = r.theta[q];
-        out->dtheta[q] = st.dtheta[q];
-        out->ddtheta[q] = st.ddtheta0[q] + f * alpha;
-        out->tau[q] = st.tau0[q] + r.tau1[q] * alpha;
-        out->tau_d[q] = st.taud0[q] + r.taud1[q] * alpha;
-    }
+    motion_of(&r, &st, alpha, out->theta, out->dtheta, out->ddtheta, out->tau,
+              out->tau_d);
     return JDT_OK;
 }

@@ -346,23 +346,6 @@ START_TEST(no_solution_agrees)
 }
 END_TEST
 
-static int read_file(const char *path, unsigned char **buf, long *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    fseek(f, 0, SEEK_END);
-    *len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    *buf = malloc((size_t)*len);
-    if (fread(*buf, 1, (size_t)*len, f) != (size_t)*len) {
-        fclose(f);
-        return -1;
-    }
-    fclose(f);
-    return 0;
-}
-
 /* Cost-to-go tables in a file-backed scratch mapping (the large-grid
  * path) give the same bytes as in memory, and leave no file behind. */
 START_TEST(scratch_mapping_same_bytes)
@@ -385,8 +368,8 @@ START_TEST(scratch_mapping_same_bytes)
     setenv("JDT_SCRATCH_MIN", "1", 1);
     ck_assert_int_eq(jdt_solve(&p, pb, NULL, NULL, NULL), JDT_OK);
     unsetenv("JDT_SCRATCH_MIN");
-    ck_assert_int_eq(read_file(pa, &a, &la), 0);
-    ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+    ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
+    ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
     ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
     free(a);
     free(b);
@@ -425,7 +408,7 @@ START_TEST(threads_bit_identical)
         snprintf(path, sizeof path, "%s/t%d.jdtp", tmpdir, threads[m]);
         ck_assert_msg(jdt_solve(&p, path, &o, NULL, &e) == JDT_OK, "%s",
                       e.message);
-        ck_assert_int_eq(read_file(path, &buf, &len), 0);
+        ck_assert_int_eq(test_read_file(path, &buf, &len), 0);
         if (!ref) {
             ref = buf;
             ref_len = len;
@@ -499,8 +482,8 @@ static void fast_vs_reference(int interp, int n)
             ck_assert_int_eq(ra, rb);
             if (ra == JDT_OK) {
                 solved += kern == 0;
-                ck_assert_int_eq(read_file(pa, &a, &la), 0);
-                ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+                ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
+                ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
                 ck_assert_int_eq(la, lb);
                 ck_assert_msg(memcmp(a, b, (size_t)la) == 0,
                               "problem %d (%s, %s kernel): fast and reference "
@@ -552,8 +535,8 @@ START_TEST(fast_equals_reference_paper_rows)
             o.method = JDT_SOLVE_FAST;
             ck_assert_int_eq(jdt_solve(&p, pa, &o, NULL, NULL), JDT_OK);
             unsetenv("JDT_KERNEL");
-            ck_assert_int_eq(read_file(pa, &a, &la), 0);
-            ck_assert_int_eq(read_file(pb, &b, &lb), 0);
+            ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
+            ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
             ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
             free(a);
             free(b);

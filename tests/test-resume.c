@@ -32,29 +32,12 @@ static void problem(jdt_problem *p)
     p->grid.stages = 151;
 }
 
-static int read_file(const char *path, unsigned char **buf, long *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    fseek(f, 0, SEEK_END);
-    *len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    *buf = malloc((size_t)*len + 1);
-    if (fread(*buf, 1, (size_t)*len, f) != (size_t)*len) {
-        fclose(f);
-        return -1;
-    }
-    fclose(f);
-    return 0;
-}
-
 static void same_file(const char *a, const char *b)
 {
     unsigned char *x, *y;
     long lx, ly;
-    ck_assert_int_eq(read_file(a, &x, &lx), 0);
-    ck_assert_int_eq(read_file(b, &y, &ly), 0);
+    ck_assert_int_eq(test_read_file(a, &x, &lx), 0);
+    ck_assert_int_eq(test_read_file(b, &y, &ly), 0);
     ck_assert_int_eq(lx, ly);
     ck_assert_msg(memcmp(x, y, (size_t)lx) == 0, "%s and %s differ", a, b);
     free(x);

@@ -1,5 +1,5 @@
 /* testutil.h - what the Check test programs share: a fresh temporary
- * directory and running a suite to an exit status.  Needs
+ * directory, reading a file whole, and running a suite to an exit status.  Needs
  * _POSIX_C_SOURCE >= 200809L (mkdtemp) defined before the first include. */
 #ifndef JDT_TESTUTIL_H
 #define JDT_TESTUTIL_H
@@ -18,6 +18,25 @@ static inline void test_tmpdir(char *buf, size_t n, const char *name)
         perror("mkdtemp");
         exit(99);
     }
+}
+
+/* The whole of a file into a malloc'd *buf of *len bytes; 0 on success. */
+static inline int test_read_file(const char *path, unsigned char **buf,
+                                 long *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    fseek(f, 0, SEEK_END);
+    *len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    *buf = (unsigned char *)malloc((size_t)*len + 1);
+    if (!*buf || fread(*buf, 1, (size_t)*len, f) != (size_t)*len) {
+        fclose(f);
+        return -1;
+    }
+    fclose(f);
+    return 0;
 }
 
 /* Run every test of s; EXIT_SUCCESS if none failed. */

@@ -75,60 +75,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 }
 
 #ifndef JDT_LIBFUZZER
-#include <dirent.h>
-#include <sys/stat.h>
-
-static int replay_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf;
-    long len;
-    if (!f) {
-        fprintf(stderr, "%s: cannot open %s\n", "fuzz-policy", path);
-        return -1;
-    }
-    fseek(f, 0, SEEK_END);
-    len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    buf = malloc(len > 0 ? (size_t)len : 1);
-    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        fclose(f);
-        free(buf);
-        return -1;
-    }
-    fclose(f);
-    LLVMFuzzerTestOneInput(buf, (size_t)len);
-    free(buf);
-    return 1;
-}
-
-/* Replay: each argument is an input file or a directory of them. */
-int main(int argc, char **argv)
-{
-    int i, n = 0;
-    for (i = 1; i < argc; i++) {
-        struct stat st;
-        if (stat(argv[i], &st) == 0 && S_ISDIR(st.st_mode)) {
-            DIR *d = opendir(argv[i]);
-            struct dirent *de;
-            char p[4096];
-            while (d && (de = readdir(d))) {
-                if (de->d_name[0] == '.')
-                    continue;
-                snprintf(p, sizeof p, "%s/%s", argv[i], de->d_name);
-                if (replay_file(p) < 0)
-                    return 2;
-                n++;
-            }
-            if (d)
-                closedir(d);
-        } else {
-            if (replay_file(argv[i]) < 0)
-                return 2;
-            n++;
-        }
-    }
-    fprintf(stderr, "%s replay: %d inputs, no crash\n", "fuzz-policy", n);
-    return n > 0 ? 0 : 2;
-}
+#define REPLAY_NAME "fuzz-policy"
+#include "replay.h"
 #endif
