@@ -61,15 +61,7 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                              const kern_node *nd, int32_t lo, int32_t hi,
                              double *best)
 {
-    const __m512d thmin = _mm512_set1_pd(K->thmin), thmax = _mm512_set1_pd(K->thmax);
-    const __m512d wmin = _mm512_set1_pd(K->wmin), wmax = _mm512_set1_pd(K->wmax);
     const __m512d ihth = _mm512_set1_pd(K->ihth), ihw = _mm512_set1_pd(K->ihw);
-    const __m512d dt = _mm512_set1_pd(K->dt), h2 = _mm512_set1_pd(K->half_dt2);
-    const __m512d thw = _mm512_set1_pd(nd->th + nd->w * K->dt);
-    const __m512d w = _mm512_set1_pd(nd->w), a0 = _mm512_set1_pd(nd->a0);
-    const __m512d ia1 = _mm512_set1_pd(nd->inv_a1);
-    const __m512d q0 = _mm512_set1_pd(nd->q[0]), q1 = _mm512_set1_pd(nd->q[1]);
-    const __m512d q2 = _mm512_set1_pd(nd->q[2]);
     const __m512d inf = _mm512_set1_pd(INFINITY), half = _mm512_set1_pd(0.5);
     const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
     const __m256i nw = _mm256_set1_epi32(K->nw);
@@ -77,22 +69,15 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
     __m512d uvec = _mm512_add_pd(_mm512_set1_pd((double)lo),
                                  _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7));
     __m512d vmin = inf, vidx = _mm512_set1_pd(-1.0);
-    bcast c;
+    const __m512d thmin = _mm512_set1_pd(K->thmin), wmin = _mm512_set1_pd(K->wmin);
+    const __m512d dt = _mm512_set1_pd(K->dt);
+    const bcast c = {thmin, _mm512_set1_pd(K->thmax), wmin,
+                     _mm512_set1_pd(K->wmax), dt, _mm512_set1_pd(K->half_dt2),
+                     _mm512_set1_pd(nd->th + nd->w * K->dt), _mm512_set1_pd(nd->w),
+                     _mm512_set1_pd(nd->a0), _mm512_set1_pd(nd->inv_a1),
+                     _mm512_set1_pd(nd->q[0]), _mm512_set1_pd(nd->q[1]),
+                     _mm512_set1_pd(nd->q[2])};
     int32_t u;
-
-    c.thmin = thmin;
-    c.thmax = thmax;
-    c.wmin = wmin;
-    c.wmax = wmax;
-    c.dt = dt;
-    c.h2 = h2;
-    c.thw = thw;
-    c.w = w;
-    c.a0 = a0;
-    c.ia1 = ia1;
-    c.q0 = q0;
-    c.q1 = q1;
-    c.q2 = q2;
 
     if (K->interp == JDT_INTERP_NEAREST) {
         const __m256i nth1 = _mm256_set1_epi32(K->nth - 1);
