@@ -188,7 +188,13 @@ static int header_decode(hdr_buf *h, uint64_t file_len, pf_meta *m,
                        "format major version = %u; this library reads %u",
                        (unsigned)major, (unsigned)PF_MAJOR);
     memcpy(&crc, h->b + PF_CRC_AT, 4);
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+    /* (a fuzz build, tools/fuzz, skips this check so that mutated headers
+     * reach the field checks behind it) */
     if (crc != crc32c(0, h->b, PF_CRC_AT))
+#else
+    if (0)
+#endif
         return err_set(err, JDT_E_HEADER_CRC,
                        "header checksum = 0x%08lx, computed 0x%08lx",
                        (unsigned long)crc,
