@@ -343,7 +343,9 @@ JDT_EXPORT int jdt_policy_open(const char *path, jdt_policy **out,
 /* Unmap and free.  NULL is a no-op. */
 JDT_EXPORT void jdt_policy_close(jdt_policy *pol);
 
-/* Check every stage slab's checksum. Errors: JDT_E_NULL, JDT_E_SLAB_CRC. */
+/* Check every stage slab's checksum (and that the file still has its
+ * size).  Errors: JDT_E_NULL, JDT_E_FILE_SIZE (truncated while open),
+ * JDT_E_IO, JDT_E_SLAB_CRC. */
 JDT_EXPORT int jdt_policy_verify(const jdt_policy *pol, jdt_error *err);
 
 /* The problem the policy solves. Errors: JDT_E_NULL. */
@@ -359,7 +361,8 @@ JDT_EXPORT int jdt_policy_controls(const jdt_policy *pol,
 
 /* The DP's cost-to-go at stage 0, read at (theta3, dtheta3) with the
  * policy's lookup mode (+inf if infeasible).
- * Errors: JDT_E_NULL, JDT_E_ARGUMENT, JDT_E_START_OUTSIDE. */
+ * Errors: JDT_E_NULL, JDT_E_FILE_SIZE (truncated while open), JDT_E_IO,
+ * JDT_E_ARGUMENT, JDT_E_START_OUTSIDE. */
 JDT_EXPORT int jdt_policy_cost0(const jdt_policy *pol, double theta3,
                                 double dtheta3, double *cost, jdt_error *err);
 
@@ -401,7 +404,8 @@ typedef struct jdt_trace_summary {
  * control reaches it).  rows must hold `stages` rows; summary may be NULL.
  * Peaks and maxima in the summary cover all rows; the integrals cover the
  * N-1 stage intervals.
- * Errors: JDT_E_NULL, JDT_E_ARGUMENT, JDT_E_START_OUTSIDE,
+ * Errors: JDT_E_NULL, JDT_E_FILE_SIZE (truncated while open), JDT_E_IO,
+ * JDT_E_ARGUMENT, JDT_E_START_OUTSIDE,
  * JDT_E_START_INFEASIBLE, JDT_E_NO_SOLUTION (the start's cost-to-go is
  * +inf), JDT_E_INFEASIBLE (the motion reached a state where the policy has
  * no valid control, left the grid, or ended outside the terminal set; the
