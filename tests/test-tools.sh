@@ -317,5 +317,28 @@ else
         "$(cat out.txt)" "$(head -c 300 err.txt)"
 fi
 
+# jdt-control: the simulator with computed torque on the exact model
+# tracks to integration error; independent-joint PD tracks far worse
+CONTROL="$(dirname "$SOLVE")/jdt-control"
+if [ -x "$CONTROL" ]; then
+    ideal=$("$CONTROL" --ideal whole.jdtp 2>err.txt)
+    pd=$("$CONTROL" whole.jdtp 2>>err.txt)
+    if [ "$HAVE_PY" = 1 ] && python3 -c '
+import json, sys
+i, p = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+assert i["mode"] == "ideal" and p["mode"] == "track", (i, p)
+assert max(i["max_error"]) < 1e-3 and i["max_tip_error"] < 1e-3, i
+assert max(p["max_error"]) > 10 * max(i["max_error"]), (i, p)
+' "$ideal" "$pd" 2>>err.txt; then
+        ok "jdt-control: computed torque tracks to < 1e-3 rad, PD 10x worse"
+    else
+        bad "jdt-control: computed torque tracks to < 1e-3 rad, PD 10x worse" \
+            "$ideal" "$pd" "$(head -c 300 err.txt)"
+    fi
+    expect "control without a policy" 2 "missing POLICY" -- "$CONTROL"
+    expect "control --bandwidth 0" 2 "--bandwidth" -- "$CONTROL" --bandwidth 0 whole.jdtp
+    expect "control on a missing file" 1 "nope.jdtp" "JDT_E_OPEN" -- "$CONTROL" nope.jdtp
+fi
+
 echo "$PASS passed, $FAIL failed"
 [ "$FAIL" -eq 0 ]
