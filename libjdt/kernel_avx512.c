@@ -57,6 +57,23 @@ TGT static inline __mmask8 lanes(const double *tau, __mmask8 m,
     return in;
 }
 
+/* The lanes of controls u..u+7 that are <= hi. */
+TGT static inline __mmask8 tail(int32_t u, int32_t hi)
+{
+    const int32_t left = hi - u + 1;
+    return left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
+}
+
+/* Per lane, keep the lower cost and its index (strict <: the first of
+ * equal costs, as lanes see increasing u). */
+TGT static inline void keep_min(__m512d cost, __m512d uvec, __m512d *vmin,
+                                __m512d *vidx)
+{
+    const __mmask8 lt = _mm512_cmp_pd_mask(cost, *vmin, _CMP_LT_OQ);
+    *vmin = _mm512_mask_mov_pd(*vmin, lt, cost);
+    *vidx = _mm512_mask_mov_pd(*vidx, lt, uvec);
+}
+
 TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                              const kern_node *nd, int32_t lo, int32_t hi,
                              double *best)
@@ -83,15 +100,10 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
         const __m256i nth1 = _mm256_set1_epi32(K->nth - 1);
         const __m256i nw1 = _mm256_set1_epi32(K->nw - 1);
         for (u = lo; u <= hi; u += 8) {
-            const int32_t left = hi - u + 1;
-            const __mmask8 m = left >= 8 ? (__mmask8)0xff
-                                         : (__mmask8)((1u << left) - 1u);
             __m512d P, th2, w2;
-            const __mmask8 in0 = lanes(K->tau + u, m, &c, &P, &th2, &w2);
-            const __mmask8 in = in0;
+            const __mmask8 in = lanes(K->tau + u, tail(u, hi), &c, &P, &th2, &w2);
             __m256i i, j, o;
             __m512d v, cost;
-            __mmask8 lt;
             /* in-box lanes: x >= min, so the position is >= 0 */
             i = _mm512_cvttpd_epi32(_mm512_add_pd(
                 _mm512_mul_pd(_mm512_sub_pd(th2, thmin), ihth), half));
@@ -102,9 +114,7 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
             o = _mm256_add_epi32(_mm256_mullo_epi32(i, nw), j);
             v = _mm512_mask_i32gather_pd(inf, in, o, V, 8);
             cost = _mm512_mask_add_pd(inf, in, _mm512_mul_pd(dt, P), v);
-            lt = _mm512_cmp_pd_mask(cost, vmin, _CMP_LT_OQ);
-            vmin = _mm512_mask_mov_pd(vmin, lt, cost);
-            vidx = _mm512_mask_mov_pd(vidx, lt, uvec);
+            keep_min(cost, uvec, &vmin, &vidx);
             uvec = _mm512_add_pd(uvec, step8);
         }
     } else {
@@ -112,13 +122,8 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
         const __m256i nw2 = _mm256_set1_epi32(K->nw - 2);
         const __m256i zi = _mm256_setzero_si256();
         for (u = lo; u <= hi; u += 8) {
-            const int32_t left = hi - u + 1;
-            const __mmask8 m = left >= 8 ? (__mmask8)0xff
-                                         : (__mmask8)((1u << left) - 1u);
             __m512d P, th2, w2;
-            const __mmask8 in0 = lanes(K->tau + u, m, &c, &P, &th2, &w2);
-            const __mmask8 in = in0;
-            __mmask8 lt;
+            const __mmask8 in = lanes(K->tau + u, tail(u, hi), &c, &P, &th2, &w2);
             __m512d ux, uy, fx, fy, r00, r01, r10, r11, a, b, v, cost, omfx, omfy;
             __m256i i, j, o, o1;
             ux = _mm512_mul_pd(_mm512_sub_pd(th2, thmin), ihth);
@@ -149,9 +154,7 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
             v = _mm512_mask_mov_pd(v, _mm512_cmp_pd_mask(fx, one, _CMP_GE_OQ), b);
             v = _mm512_mask_mov_pd(v, _mm512_cmp_pd_mask(fx, zero, _CMP_LE_OQ), a);
             cost = _mm512_mask_add_pd(inf, in, _mm512_mul_pd(dt, P), v);
-            lt = _mm512_cmp_pd_mask(cost, vmin, _CMP_LT_OQ);
-            vmin = _mm512_mask_mov_pd(vmin, lt, cost);
-            vidx = _mm512_mask_mov_pd(vidx, lt, uvec);
+            keep_min(cost, uvec, &vmin, &vidx);
             uvec = _mm512_add_pd(uvec, step8);
         }
     }
