@@ -53,6 +53,9 @@ typedef struct dp_ctx {
     double hth, hw, hu, dt, half_dt2, tol;
     int32_t nth, nw, nu;
     int fast;                       /* node_fast for stages k < N-2 */
+    int bound;                      /* node_fast prunes with the block-min
+                                       bound (the portable kernel); with
+                                       AVX-512 it scans the in-box interval */
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
     double *bmin;                   /* block minima of V_{k+1} */
     double vmin;                    /* minimum of V_{k+1} */
@@ -237,7 +240,7 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
     }
     if (!alpha_to_controls(c, n, alo, ahi, 2, &lo, &hi))
         return; /* every successor leaves the box */
-    if (c->kg.isa == KERN_ISA_AVX512) {
+    if (!c->bound) {
         /* eight controls a step: scanning the whole in-box interval costs
          * less than the bound below (measured, README "Speed") */
         node_scan_vec(c, Vnext, n, lo, hi, cost, best, arg);
@@ -470,6 +473,15 @@ int jdt_solve(const jdt_problem *p, const char *path,
     c.half_dt2 = 0.5 * c.dt * c.dt;
     c.tol = problem_terminal_tol(p);
     c.fast = o.method == JDT_SOLVE_FAST;
+    c.kg.isa = kern_isa();
+    {
+        /* JDT_KERNEL=portable forces the portable kernel (tests run the
+         * fast path both ways); read once, before any thread starts */
+        const char *e = getenv("JDT_KERNEL");
+        if (e && strcmp(e, "portable") == 0)
+            c.kg.isa = KERN_ISA_PORTABLE;
+    }
+    c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
     c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
     c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
     nodes = (size_t)c.nth * (size_t)c.nw;
@@ -492,15 +504,16 @@ int jdt_solve(const jdt_problem *p, const char *path,
         Vcur = malloc(nodes * sizeof *Vcur);
     } /* else mapped from a scratch file once the writer exists */
     feas = malloc((size_t)c.nth);
-    bbytes = (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin;
-    if (!vmap)
+    bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
+    if (!vmap && c.bound)
         c.bmin = malloc(bbytes);
     tau = malloc((size_t)c.nu * sizeof *tau);
     wnode = malloc((size_t)c.nw * sizeof *wnode);
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = malloc((size_t)threads * (3u * (size_t)c.nw + (size_t)c.nu) *
                      sizeof *scratch);
-    if ((!vmap && (!Vnext || !Vcur || !c.bmin)) || !feas || !tau || !wnode ||
+    if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin))) || !feas ||
+        !tau || !wnode ||
         !sc || !scratch) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values", nodes);
@@ -534,14 +547,6 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.kg.nth = c.nth;
         c.kg.nw = c.nw;
         c.kg.interp = p->interp;
-        c.kg.isa = kern_isa();
-        {
-            /* JDT_KERNEL=portable forces the portable kernel (tests run the
-             * fast path both ways); read once, before any thread starts */
-            const char *e = getenv("JDT_KERNEL");
-            if (e && strcmp(e, "portable") == 0)
-                c.kg.isa = KERN_ISA_PORTABLE;
-        }
     }
     if ((rc = pf_create(path, p, &w, err)))
         goto out;
@@ -557,7 +562,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
         Vnext = (double *)map;
         Vcur = Vnext + nodes;
         pf_use_slab(w, (int16_t *)(void *)((unsigned char *)map + vbytes));
-        c.bmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes);
+        if (c.bound)
+            c.bmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes);
     }
 
     /* stage N-1 feasibility per theta node: the terminal set of stage N-2 */
@@ -580,7 +586,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             kstart = kr - 1;
             if (o.resumed_from)
                 *o.resumed_from = kr;
-            if (c.fast && kstart < N - 2 && c.kg.isa != KERN_ISA_AVX512)
+            if (c.bound && kstart < N - 2)
                 build_block_min(&c, Vnext, threads);
         }
     }
@@ -620,22 +626,22 @@ int jdt_solve(const jdt_problem *p, const char *path,
             Vnext = Vcur;
             Vcur = tmp;
         }
-        if (c.fast && k - 1 < N - 2 && c.kg.isa != KERN_ISA_AVX512)
-            build_block_min(&c, Vnext, threads); /* only node_fast's bound */
+        if (c.bound && k - 1 < N - 2)
+            build_block_min(&c, Vnext, threads);
         if (o.progress && o.progress(o.userdata, N - k, N)) {
+            /* resumable: a last checkpoint, then keep both files */
+            jdt_error e2;
+            const int keep = o.resume && k > 0 &&
+                             pf_checkpoint(w, k, Vnext, &e2) == JDT_OK;
             rc = err_set(err, JDT_E_CANCELLED,
                          "solve cancelled by the progress callback after %ld of "
                          "%ld stages%s",
                          (long)(N - k), (long)N,
-                         o.resume && k > 0 ? " (resumable: partial file and "
-                                             "checkpoint kept)"
-                                           : "");
-            if (o.resume && k > 0) {
-                jdt_error e2;
-                if (pf_checkpoint(w, k, Vnext, &e2) == JDT_OK) {
-                    pf_abort_keep(w, 1);
-                    w = NULL;
-                }
+                         keep ? " (resumable: partial file and checkpoint kept)"
+                              : "");
+            if (keep) {
+                pf_abort_keep(w, 1);
+                w = NULL;
             }
             goto out;
         }

@@ -150,8 +150,6 @@ typedef struct kern_grid {
     int isa;          /* KERN_ISA_*, from kern_isa() */
 } kern_grid;
 
-
-
 /* One node: its state, alpha = (tau3 - a0) * inv_a1, and
  * P(alpha) = q[0] + alpha (q[1] + alpha q[2]). */
 typedef struct kern_node {
@@ -164,10 +162,11 @@ typedef struct kern_node {
 void kern_states(const task_ctx *c, const task_row *r, int criterion,
                  const double *w3v, int32_t n, double *a0v, double *q0v,
                  double *q1v);
-/* The reference loop over controls [lo, hi] (lo <= hi): out[u] gets
- * dt P + V_{k+1}(successor), +inf outside the box, bit for bit as dp.c's
- * node_cost; *best gets their minimum and the result is the lowest u that
- * reaches it, or -1 (with *best = +inf) if none is finite. */
+/* The reference loop over controls [lo, hi] (lo <= hi), vectorised: the
+ * costs dt P + V_{k+1}(successor), +inf outside the box, bit for bit as
+ * dp.c's node_cost (the portable kernel leaves them in out[lo..hi]); *best
+ * gets their minimum and the result is the lowest u that reaches it, or -1
+ * (with *best = +inf) if none is finite. */
 int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
                   int32_t lo, int32_t hi, double *out, double *best);
 
@@ -336,11 +335,10 @@ int grid_check_state(const jdt_grid *g, double theta3, double dtheta3,
  * so an infinite neighbour only counts when it carries weight. */
 static inline double lookup_blend(double a, double b, double fr)
 {
-    if (fr <= 0.0)
-        return a;
-    if (fr >= 1.0)
-        return b;
-    return (1.0 - fr) * a + fr * b;
+    /* selects, not branches, so that the vector kernels use it too */
+    double v = (1.0 - fr) * a + fr * b;
+    v = fr >= 1.0 ? b : v;
+    return fr <= 0.0 ? a : v;
 }
 
 static inline double lookup_cost(const double *V, const jdt_axis *ath, double hth,

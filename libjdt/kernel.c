@@ -146,16 +146,9 @@ static void costs(const kern_grid *K, const double *restrict V,
             r01 = V[o + 1];
             r10 = V[o + nw];
             r11 = V[o + nw + 1];
-            /* lookup_blend as selects */
-            a = (1.0 - fy) * r00 + fy * r01;
-            a = fy >= 1.0 ? r01 : a;
-            a = fy <= 0.0 ? r00 : a;
-            b = (1.0 - fy) * r10 + fy * r11;
-            b = fy >= 1.0 ? r11 : b;
-            b = fy <= 0.0 ? r10 : b;
-            v = (1.0 - fx) * a + fx * b;
-            v = fx >= 1.0 ? b : v;
-            v = fx <= 0.0 ? a : v;
+            a = lookup_blend(r00, r01, fy);
+            b = lookup_blend(r10, r11, fy);
+            v = lookup_blend(a, b, fx);
             out[u] = in ? dt * P + v : INFINITY;
         }
     }

@@ -285,7 +285,6 @@ struct pf_writer {
     uint32_t *crc;
     int16_t *slab; /* the stage being filled */
     int own_slab;  /* slab is ours to free */
-    long page;
 };
 
 /* Thread-safe text of an errno value (POSIX strerror_r). */
@@ -324,6 +323,24 @@ static int zero_fill(int fd, uint64_t size)
     return 0;
 }
 
+/* Reserve [0, bytes) of fd (posix_fallocate, or zeros where that is not
+ * supported), so that a full disk fails now with JDT_E_NOSPACE rather than
+ * later; `what` and `path` name it in the message. */
+static int reserve(int fd, uint64_t bytes, const char *what, const char *path,
+                   jdt_error *err)
+{
+    char b[128];
+    int e = posix_fallocate(fd, 0, (off_t)bytes);
+    if (e == EINVAL || e == EOPNOTSUPP)
+        e = zero_fill(fd, bytes);
+    if (!e)
+        return JDT_OK;
+    return err_set(err, e == ENOSPC || e == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
+                   "cannot reserve %llu bytes for %s \"%s\": %s",
+                   (unsigned long long)bytes, what, path,
+                   errno_text(e, b, sizeof b));
+}
+
 static int write_all(int fd, const void *buf, size_t n, uint64_t off,
                      const char *path, jdt_error *err)
 {
@@ -359,9 +376,6 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     if (!w)
         return err_set(err, JDT_E_NOMEM, "out of memory");
     w->fd = -1;
-    w->page = sysconf(_SC_PAGESIZE);
-    if (w->page <= 0)
-        w->page = 4096;
     w->path = malloc(n + 1);
     w->tmp = malloc(n + 48);
     w->ckpt = malloc(n + 48);
@@ -447,17 +461,12 @@ int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
     w->m.completed = 0;
     w->m.cost_start = NAN;
     /* reserve the whole file now: a full disk fails here, not at the end */
-    rc = posix_fallocate(w->fd, 0, (off_t)w->m.L.file_size);
-    if (rc == EINVAL || rc == EOPNOTSUPP)
-        rc = zero_fill(w->fd, w->m.L.file_size);
-    if (!rc && ftruncate(w->fd, (off_t)w->m.L.file_size)) /* a longer old one */
-        rc = errno;
-    if (rc) {
-        char b[128];
-        rc = err_set(err, rc == ENOSPC || rc == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
-                     "cannot reserve %llu bytes for \"%s\": %s",
-                     (unsigned long long)w->m.L.file_size, path,
-                     errno_text(rc, b, sizeof b));
+    if ((rc = reserve(w->fd, w->m.L.file_size, "the policy", path, err))) {
+        pf_abort(w);
+        return rc;
+    }
+    if (ftruncate(w->fd, (off_t)w->m.L.file_size)) { /* a longer old one */
+        rc = io_err(err, JDT_E_IO, "cannot size", w->tmp, errno);
         pf_abort(w);
         return rc;
     }
@@ -511,6 +520,12 @@ static int read_all(int fd, void *buf, size_t n, uint64_t off)
     return 0;
 }
 
+/* Offset of stage k's slab in the file. */
+static uint64_t slab_off(const pf_writer *w, int32_t k)
+{
+    return w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
+}
+
 int pf_checkpoint(pf_writer *w, int32_t k, const double *V, jdt_error *err)
 {
     const uint64_t slot = ck_slot_bytes(w);
@@ -529,17 +544,8 @@ int pf_checkpoint(pf_writer *w, int32_t k, const double *V, jdt_error *err)
         if (w->ckfd < 0)
             return io_err(err, JDT_E_CREATE, "cannot create checkpoint",
                           w->ckpt, errno);
-        rc = posix_fallocate(w->ckfd, 0, (off_t)(2u * slot));
-        if (rc == EINVAL || rc == EOPNOTSUPP)
-            rc = 0; /* written in full anyway */
-        if (rc) {
-            char b[128];
-            return err_set(err, rc == ENOSPC || rc == EFBIG ? JDT_E_NOSPACE
-                                                            : JDT_E_IO,
-                           "cannot reserve %llu bytes for checkpoint \"%s\": %s",
-                           (unsigned long long)(2u * slot), w->ckpt,
-                           errno_text(rc, b, sizeof b));
-        }
+        if ((rc = reserve(w->ckfd, 2u * slot, "checkpoint", w->ckpt, err)))
+            return rc;
     }
     /* invalidate the slot's header first: a torn write then fails its CRC */
     memset(h, 0, sizeof h);
@@ -581,7 +587,7 @@ int pf_resume(pf_writer *w, double *V, int16_t *slab, int32_t *k_out)
     int32_t ks[2];
     uint32_t dcrc[2];
     uint32_t *table;
-    int fd, s, order[2], n = 0, found = 0;
+    int fd, s, first, found = 0;
 
     fd = open(w->ckpt, O_RDONLY | O_CLOEXEC);
     if (fd < 0)
@@ -607,32 +613,21 @@ int pf_resume(pf_writer *w, double *V, int16_t *slab, int32_t *k_out)
         ks[s] = k;
         memcpy(&dcrc[s], h + 32, 4);
     }
-    /* most progress (lowest k) first */
-    if (ks[0] >= 0)
-        order[n++] = 0;
-    if (ks[1] >= 0) {
-        if (n && ks[1] < ks[0]) {
-            order[1] = order[0];
-            order[0] = 1;
-            n++;
-        } else {
-            order[n++] = 1;
-        }
-    }
+    /* most progress (lowest k) first; invalid slots have k = -1 */
+    first = ks[1] >= 0 && (ks[0] < 0 || ks[1] < ks[0]);
     table = malloc(tbytes);
-    for (s = 0; table && s < n && !found; s++) {
-        const int sl = order[s];
+    for (s = 0; table && s < 2 && !found; s++) {
+        const int sl = s ^ first;
         const uint64_t base = (uint64_t)sl * slot;
         int32_t k;
         int ok = 1;
-        if (read_all(fd, table, tbytes, base + CK_HDR) ||
+        if (ks[sl] < 0 || read_all(fd, table, tbytes, base + CK_HDR) ||
             read_all(fd, V, vbytes, base + CK_HDR + tbytes) ||
             crc32c(crc32c(0, table, tbytes), V, vbytes) != dcrc[sl])
             continue;
         for (k = ks[sl]; k < N && ok; k++) {
-            const uint64_t off =
-                w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
-            ok = read_all(w->fd, slab, (size_t)w->m.L.slab_bytes, off) == 0 &&
+            ok = read_all(w->fd, slab, (size_t)w->m.L.slab_bytes,
+                          slab_off(w, k)) == 0 &&
                  crc32c(0, slab, (size_t)w->m.L.slab_bytes) == table[k];
         }
         if (!ok)
@@ -670,11 +665,10 @@ int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
  * written), and the page cache writes them back and lets them go. */
 int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err)
 {
-    const uint64_t off = w->m.L.payload_off + (uint64_t)k * w->m.L.slab_bytes;
     int rc;
     w->crc[k] = crc32c(0, w->slab, (size_t)w->m.L.slab_bytes);
-    if ((rc = write_all(w->fd, w->slab, (size_t)w->m.L.slab_bytes, off,
-                        w->tmp, err)))
+    if ((rc = write_all(w->fd, w->slab, (size_t)w->m.L.slab_bytes,
+                        slab_off(w, k), w->tmp, err)))
         return rc;
     w->m.completed++;
     return JDT_OK;
@@ -705,15 +699,7 @@ void *pf_scratch_map(pf_writer *w, size_t bytes, jdt_error *err, int *rc)
         return NULL;
     }
     unlink(name);
-    e = posix_fallocate(fd, 0, (off_t)bytes);
-    if (e == EINVAL || e == EOPNOTSUPP)
-        e = zero_fill(fd, bytes);
-    if (e) {
-        char b[128];
-        *rc = err_set(err, e == ENOSPC || e == EFBIG ? JDT_E_NOSPACE : JDT_E_IO,
-                      "cannot reserve %zu bytes of cost-to-go scratch beside "
-                      "\"%s\": %s",
-                      bytes, w->path, errno_text(e, b, sizeof b));
+    if ((*rc = reserve(fd, bytes, "cost-to-go scratch beside", w->path, err))) {
         close(fd);
         free(name);
         return NULL;

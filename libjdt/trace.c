@@ -112,6 +112,17 @@ static int final_tau3(const task_ctx *c, const jdt_problem *p,
     return best < INFINITY;
 }
 
+/* tau3 at stage k from (th, w): the exact minimum into the terminal set at
+ * stage N-2, the policy's lookup elsewhere; 0 if there is none. */
+static int stage_tau3(const jdt_policy *pol, int32_t k, const task_row *r,
+                      const task_state *st, double th, double w, double *tau3)
+{
+    const jdt_problem *p = &pol->problem;
+    if (k == p->grid.stages - 2 && final_tau3(&pol->task, p, r, st, th, w, tau3))
+        return 1;
+    return policy_tau3(pol, k, th, w, tau3);
+}
+
 /* The motion and torques of control alpha at a row and state. */
 static void motion_of(const task_row *r, const task_state *st, double alpha,
                       double theta[3], double dtheta[3], double ddtheta[3],
@@ -141,7 +152,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
               jdt_error *err)
 {
     const jdt_problem *p;
-    task_ctx c;
+    const task_ctx *c;
     double dt, th = theta3, w = dtheta3;
     jdt_trace_summary s;
     int32_t N, k;
@@ -158,7 +169,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
     if ((rc = jdt_policy_cost0(pol, theta3, dtheta3, &s.dp_cost, err)))
         return rc;
 
-    task_ctx_init(&c, p);
+    c = &pol->task;
     dt = p->path.duration / (double)(N - 1);
     s.traced_cost = s.int_P1 = s.int_P2 = 0.0;
     s.peak_P1 = s.peak_P2 = 0.0;
@@ -170,7 +181,7 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
         task_row r;
         task_state st;
         double tau3 = 0.0, alpha;
-        if (!task_row_eval(&c, t, th, &r))
+        if (!task_row_eval(c, t, th, &r))
             return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
                            "stage %ld (t = %.17g s): theta3 = %.17g is "
                            "infeasible (%s)",
@@ -180,9 +191,8 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
                            "no admissible motion from (theta3, dtheta3) = "
                            "(%.17g, %.17g): its cost-to-go is +inf",
                            theta3, dtheta3);
-        task_state_eval(&c, &r, w, &st);
-        if (!(k == N - 2 && final_tau3(&c, p, &r, &st, th, w, &tau3)) &&
-            !policy_tau3(pol, k, th, w, &tau3))
+        task_state_eval(c, &r, w, &st);
+        if (!stage_tau3(pol, k, &r, &st, th, w, &tau3))
             return err_set(err, k == 0 ? JDT_E_START_INFEASIBLE : JDT_E_INFEASIBLE,
                            "stage %ld (t = %.17g s): the policy has no "
                            "admissible control at (theta3, dtheta3) = (%.17g, "
@@ -199,10 +209,10 @@ int jdt_trace(const jdt_policy *pol, double theta3, double dtheta3,
             if (fabs(st.dtheta[q]) > s.max_abs_dtheta[q])
                 s.max_abs_dtheta[q] = fabs(st.dtheta[q]);
         }
-        R->tip[0] = c.arm.l[0] * cos(r.phi[0]) + c.arm.l[1] * cos(r.phi[1]) +
-                    c.arm.l[2] * cos(r.phi[2]);
-        R->tip[1] = c.arm.l[0] * sin(r.phi[0]) + c.arm.l[1] * sin(r.phi[1]) +
-                    c.arm.l[2] * sin(r.phi[2]);
+        R->tip[0] = c->arm.l[0] * r.cphi[0] + c->arm.l[1] * r.cphi[1] +
+                    c->arm.l[2] * r.cphi[2];
+        R->tip[1] = c->arm.l[0] * r.sphi[0] + c->arm.l[1] * r.sphi[1] +
+                    c->arm.l[2] * r.sphi[2];
         if (R->P1 > s.peak_P1)
             s.peak_P1 = R->P1;
         if (R->P2 > s.peak_P2)
@@ -239,7 +249,7 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
     const jdt_grid *g;
     task_row r;
     task_state st;
-    double dt, tau3 = 0.0, alpha, pos;
+    double dt, tau3 = 0.0, alpha;
     int32_t N, k;
     int rc;
     if (!pol || !out)
@@ -261,8 +271,7 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
     dt = p->path.duration / (double)(N - 1);
     /* the stage whose interval holds t; a t within 1e-9 of a stage time
      * (rounding) belongs to that stage */
-    pos = t / dt;
-    k = (int32_t)(pos + 1e-9);
+    k = (int32_t)(t / dt + 1e-9);
     if (k > N - 1)
         k = N - 1;
     if (!task_row_eval(&pol->task, t, theta3, &r))
@@ -270,9 +279,7 @@ int jdt_policy_query(const jdt_policy *pol, double t, double theta3,
                        "t = %.17g s: theta3 = %.17g is infeasible (%s)", t,
                        theta3, row_reason(&r, p));
     task_state_eval(&pol->task, &r, dtheta3, &st);
-    if (!(k == N - 2 && final_tau3(&pol->task, p, &r, &st, theta3, dtheta3,
-                                   &tau3)) &&
-        !policy_tau3(pol, k, theta3, dtheta3, &tau3))
+    if (!stage_tau3(pol, k, &r, &st, theta3, dtheta3, &tau3))
         return err_set(err, JDT_E_INFEASIBLE,
                        "stage %ld (t = %.17g s): the policy has no admissible "
                        "control at (theta3, dtheta3) = (%.17g, %.17g)",

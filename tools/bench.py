@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -92,7 +93,6 @@ def numpy_peer(solve: str, outdir: Path, nth: int, stages: int) -> dict:
 def huge(a, solve: str, outdir: Path) -> int:
     """Item 6: theta3 30x finer than the paper's, a policy larger than RAM."""
     import shutil
-    import subprocess
     nth = a.huge_theta3_n
     need = 4096 + nth * 101 * 301 * 2 + nth * 101 * 8 + 2 * nth * 101 * 8 + (1 << 26)
     free = shutil.disk_usage(outdir).free
@@ -176,7 +176,6 @@ def main() -> int:
             results.append(r)
             print(json.dumps(r), file=sys.stderr)
         # real-time query latency on the last policy (bilinear, P1)
-        import subprocess
         q = subprocess.run([str(Path(solve).parent / "jdt-bench-query"), str(Path(tmp) / "b.jdtp"),
                             str(a.queries)], check=True, capture_output=True, text=True)
         query = json.loads(q.stdout)

@@ -124,7 +124,7 @@ static double gauss(void)
 /* The nominal motion at time t: joint 3 quadratic within stage k. */
 static int reference(const jdt_problem *p, const jdt_trace_row *rows,
                      int32_t N, double t, double th[3], double dth[3],
-                     double ddth[3], double tau[3], jdt_error *e)
+                     double ddth[3], jdt_error *e)
 {
     const double dt = p->path.duration / (double)(N - 1);
     int32_t k = (int32_t)(t / dt);
@@ -145,7 +145,6 @@ static int reference(const jdt_problem *p, const jdt_trace_row *rows,
         th[i] = r.theta[i];
         dth[i] = r.dtheta[i];
         ddth[i] = r.ddtheta0[i] + r.ddtheta1[i] * a;
-        tau[i] = r.tau0[i] + r.tau1[i] * a;
     }
     return JDT_OK;
 }
@@ -248,8 +247,8 @@ int main(int argc, char **argv)
         fputs("t,e1,e2,e3,tip_error\n", out);
     for (n = 0; n <= steps; n++) {
         const double t = (double)n * h;
-        double th[3], dth[3], ddth[3], tff[3], qm[3], x[2], tip[2], err[3];
-        if ((rc = reference(&p, rows, N, t, th, dth, ddth, tff, &e)))
+        double th[3], dth[3], ddth[3], qm[3], x[2], tip[2], err[3];
+        if ((rc = reference(&p, rows, N, t, th, dth, ddth, &e)))
             return cli_fail(rc, &e);
         for (i = 0; i < 3; i++) {
             qm[i] = q[i] + noise * gauss();
@@ -284,8 +283,7 @@ int main(int argc, char **argv)
         } else {
             if (feedback) {
                 jdt_command c;
-                const double tq = t < T ? t : T;
-                if (jdt_policy_query(pol, tq, qm[2], qd[2], &c, &e) == JDT_OK) {
+                if (jdt_policy_query(pol, t, qm[2], qd[2], &c, &e) == JDT_OK) {
                     for (i = 0; i < 2; i++) {
                         th[i] = c.theta[i];
                         dth[i] = c.dtheta[i];
@@ -305,7 +303,6 @@ int main(int argc, char **argv)
         }
         for (i = 0; i < 3; i++)
             s.tau[i] = s.tau[i] > tmax[i] ? tmax[i] : s.tau[i] < -tmax[i] ? -tmax[i] : s.tau[i];
-        (void)tff;
         {
             long m;
             for (m = 0; m < substeps; m++)
