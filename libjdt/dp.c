@@ -51,13 +51,17 @@ typedef struct dp_ctx {
     task_ctx task;
     const jdt_axis *ath, *aw, *au;
     double hth, hw, hu, dt, half_dt2, tol;
+    double idt, ihalf_dt2;          /* reciprocals, for node_fast's interval */
     int32_t nth, nw, nu;
     int fast;                       /* node_fast for stages k < N-2 */
+    int prune;                      /* the AVX-512 kernel prunes chunks */
     int bound;                      /* node_fast prunes with the block-min
                                        bound (the portable kernel); with
                                        AVX-512 it scans the in-box interval */
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
     double *bmin;                   /* block minima of V_{k+1} */
+    double *win;                    /* window minima of V_{k+1} (kg.W), for
+                                       the AVX-512 kernel's pruning */
     double vmin;                    /* minimum of V_{k+1} */
     int32_t nbth, nbw;
     kern_grid kg;                   /* the grid for kernel.c */
@@ -182,10 +186,10 @@ static void succ_nodes(const dp_ctx *c, const dp_node *n, int32_t u,
 static int alpha_to_controls(const dp_ctx *c, const dp_node *n, double alo,
                              double ahi, int32_t pad, int32_t *lo, int32_t *hi)
 {
-    /* alpha(u) = A0 + A1 u in real arithmetic */
+    /* alpha(u) = A0 + A1 u in real arithmetic; the pad covers the rounding
+     * of this and of the caller's reciprocals */
     const double A0 = (c->au->min - n->a0) * n->inv_a1;
-    const double A1 = c->hu * n->inv_a1;
-    double u0 = (alo - A0) / A1, u1 = (ahi - A0) / A1;
+    double u0 = (alo - A0) * n->inv_A1, u1 = (ahi - A0) * n->inv_A1;
     if (u0 > u1) {
         const double t = u0;
         u0 = u1;
@@ -212,7 +216,7 @@ static int alpha_to_controls(const dp_ctx *c, const dp_node *n, double alo,
 static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
                       double *cost, double *best, int32_t *arg)
 {
-    const double dt = c->dt, h2 = c->half_dt2;
+    const double dt = c->dt;
     const double *q = n->q;
     double alo, ahi, a, Vlow, Vsafe, av, Pv, amax, Pmax, b0;
     int32_t lo, hi, u0, ilo, ihi, jlo, jhi, i2lo, i2hi, j2lo, j2hi;
@@ -220,12 +224,12 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
     *best = INFINITY;
     *arg = -1;
     /* 1. in-box alpha range (both axes), then controls, padded */
-    alo = (c->aw->min - n->w) / dt;
-    ahi = (c->aw->max - n->w) / dt;
-    a = (c->ath->min - n->th - n->w * dt) / h2;
+    alo = (c->aw->min - n->w) * c->idt;
+    ahi = (c->aw->max - n->w) * c->idt;
+    a = (c->ath->min - n->th - n->w * dt) * c->ihalf_dt2;
     if (a > alo)
         alo = a;
-    a = (c->ath->max - n->th - n->w * dt) / h2;
+    a = (c->ath->max - n->th - n->w * dt) * c->ihalf_dt2;
     if (a < ahi)
         ahi = a;
     if (!(isfinite(alo) && isfinite(ahi) && isfinite(n->inv_a1) &&
@@ -316,6 +320,7 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         return 0;
     }
     n.inv_a1 = 1.0 / r.a1;
+    n.inv_A1 = 1.0 / (c->hu * n.inv_a1);
     if (fast) {
         /* the row's node states in one vectorised pass */
         const double *e = p->criterion == JDT_CRITERION_P1 ? r.taud1 : r.tau1;
@@ -397,6 +402,45 @@ static void build_block_min(dp_ctx *c, const double *V, int threads)
     }
 }
 
+/* Window minima of a finished stage's cost-to-go (kern_grid.W): the
+ * minimum of V over KERN_WIN x KERN_WIN nodes from each (i, j). */
+static void build_window_min(dp_ctx *c, const double *V, int threads)
+{
+    const int32_t win = KERN_WIN(c->p->interp), nw = c->nw;
+    int32_t i;
+    (void)threads;
+#ifdef JDT_HAVE_OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+    for (i = 0; i <= c->nth - win; i++) {
+        double *out = c->win + (size_t)i * (size_t)nw;
+        int32_t a, j;
+        for (j = 0; j <= nw - win; j++)
+            out[j] = INFINITY;
+        for (a = 0; a < win; a++) {
+            const double *row = V + (size_t)(i + a) * (size_t)nw;
+            for (j = 0; j <= nw - win; j++) {
+                double m = out[j] < row[j] ? out[j] : row[j];
+                m = m < row[j + 1] ? m : row[j + 1];
+                if (win == 3)
+                    m = m < row[j + 2] ? m : row[j + 2];
+                out[j] = m;
+            }
+        }
+    }
+}
+
+/* The pruning tables of V_{k+1}, before stage k. */
+static void build_bounds(dp_ctx *c, const double *V, int threads)
+{
+    if (c->bound)
+        build_block_min(c, V, threads);
+    if (c->win) {
+        build_window_min(c, V, threads);
+        c->kg.W = c->win;
+    }
+}
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -414,7 +458,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
-    size_t nodes, vbytes, bbytes, mbytes = 0;
+    size_t nodes, vbytes, bbytes, wbytes, mbytes = 0;
     void *map = NULL;
     double last_ck;
     int32_t N, k, kstart;
@@ -471,6 +515,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
     N = p->grid.stages;
     c.dt = p->path.duration / (double)(N - 1);
     c.half_dt2 = 0.5 * c.dt * c.dt;
+    c.idt = 1.0 / c.dt;
+    c.ihalf_dt2 = 1.0 / c.half_dt2;
     c.tol = problem_terminal_tol(p);
     c.fast = o.method == JDT_SOLVE_FAST;
     c.kg.isa = kern_isa();
@@ -482,6 +528,18 @@ int jdt_solve(const jdt_problem *p, const char *path,
             c.kg.isa = KERN_ISA_PORTABLE;
     }
     c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
+    /* with the bilinear lookup the AVX-512 kernel prunes chunks of eight
+     * controls with window minima; with the nearest node its four times
+     * cheaper chunks cost less than the bound (measured: README "Speed").
+     * JDT_PRUNE=0 turns it off, JDT_PRUNE=1 on for both (benchmark, tests) */
+    {
+        const char *e = getenv("JDT_PRUNE");
+        const int want = e && strcmp(e, "1") == 0 ? 1
+                         : e && strcmp(e, "0") == 0 ? 0
+                                                    : p->interp == JDT_INTERP_BILINEAR;
+        c.prune = want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
+                  c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
+    }
     c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
     c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
     nodes = (size_t)c.nth * (size_t)c.nw;
@@ -505,14 +563,19 @@ int jdt_solve(const jdt_problem *p, const char *path,
     } /* else mapped from a scratch file once the writer exists */
     feas = malloc((size_t)c.nth);
     bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
+    wbytes = c.prune ? nodes * sizeof *c.win : 0;
     if (!vmap && c.bound)
         c.bmin = malloc(bbytes);
+    if (!vmap && c.prune)
+        c.win = malloc(wbytes);
     tau = malloc((size_t)c.nu * sizeof *tau);
     wnode = malloc((size_t)c.nw * sizeof *wnode);
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = malloc((size_t)threads * (3u * (size_t)c.nw + (size_t)c.nu) *
                      sizeof *scratch);
-    if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin))) || !feas ||
+    if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
+                   (c.prune && !c.win))) ||
+        !feas ||
         !tau || !wnode ||
         !sc || !scratch) {
         rc = err_set(err, JDT_E_NOMEM,
@@ -547,6 +610,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.kg.nth = c.nth;
         c.kg.nw = c.nw;
         c.kg.interp = p->interp;
+        c.kg.ihu = 1.0 / c.hu;
+        c.kg.W = NULL;
     }
     if ((rc = pf_create(path, p, &w, err)))
         goto out;
@@ -555,7 +620,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
          * stage slab live in file-backed pages, so anonymous memory stays
          * small whatever the grid */
         const size_t sbytes = (nodes * 2u + 63u) / 64u * 64u;
-        mbytes = vbytes + sbytes + bbytes;
+        mbytes = vbytes + sbytes + bbytes + wbytes;
         map = pf_scratch_map(w, mbytes, err, &rc);
         if (!map)
             goto out;
@@ -564,6 +629,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
         pf_use_slab(w, (int16_t *)(void *)((unsigned char *)map + vbytes));
         if (c.bound)
             c.bmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes);
+        if (c.prune)
+            c.win = (double *)(void *)((unsigned char *)map + vbytes + sbytes +
+                                       bbytes);
     }
 
     /* stage N-1 feasibility per theta node: the terminal set of stage N-2 */
@@ -586,8 +654,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
             kstart = kr - 1;
             if (o.resumed_from)
                 *o.resumed_from = kr;
-            if (c.bound && kstart < N - 2)
-                build_block_min(&c, Vnext, threads);
+            if (kstart < N - 2)
+                build_bounds(&c, Vnext, threads);
         }
     }
     last_ck = now_s();
@@ -626,8 +694,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
             Vnext = Vcur;
             Vcur = tmp;
         }
-        if (c.bound && k - 1 < N - 2)
-            build_block_min(&c, Vnext, threads);
+        if (k - 1 < N - 2)
+            build_bounds(&c, Vnext, threads);
         if (o.progress && o.progress(o.userdata, N - k, N)) {
             /* resumable: a last checkpoint, then keep both files */
             jdt_error e2;
@@ -679,6 +747,7 @@ out:
         free(Vnext);
         free(Vcur);
         free(c.bmin);
+        free(c.win);
     }
     free(feas);
     free(tau);

@@ -148,12 +148,24 @@ typedef struct kern_grid {
     int32_t nth, nw;
     int interp;
     int isa;          /* KERN_ISA_*, from kern_isa() */
+    /* Window minima of V_{k+1} for the AVX-512 kernel's exact pruning, or
+     * NULL: W[i nw + j] = min V over nodes [i, i+KERN_WIN) x [j, j+KERN_WIN)
+     * for i <= nth - KERN_WIN, j <= nw - KERN_WIN, with KERN_WIN 2 (nearest)
+     * or 3 (bilinear); see kern_window(). */
+    const double *W;
+    double ihu;       /* 1 / tau3 step */
 } kern_grid;
+
+/* The window of kern_grid.W for a lookup mode: every node one control's
+ * successor reads lies in a window from the cell (bilinear) or node
+ * (nearest) index of its position on each axis. */
+#define KERN_WIN(interp) ((interp) == JDT_INTERP_NEAREST ? 2 : 3)
 
 /* One node: its state, alpha = (tau3 - a0) * inv_a1, and
  * P(alpha) = q[0] + alpha (q[1] + alpha q[2]). */
 typedef struct kern_node {
     double th, w, a0, inv_a1, q[3];
+    double inv_A1; /* dp.c: 1 / (tau3 step * inv_a1), controls per alpha */
 } kern_node;
 
 /* For the n dtheta3 values w3v of one feasible row: a0 and the criterion's

@@ -64,98 +64,248 @@ TGT static inline __mmask8 tail(int32_t u, int32_t hi)
     return left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
 }
 
-/* Per lane, keep the lower cost and its index (strict <: the first of
- * equal costs, as lanes see increasing u). */
+/* Per lane, keep the lower cost and its index; of equal costs the lower
+ * index, so chunks may be scanned in any order. */
 TGT static inline void keep_min(__m512d cost, __m512d uvec, __m512d *vmin,
                                 __m512d *vidx)
 {
-    const __mmask8 lt = _mm512_cmp_pd_mask(cost, *vmin, _CMP_LT_OQ);
+    const __mmask8 lt = _mm512_cmp_pd_mask(cost, *vmin, _CMP_LT_OQ) |
+                        (_mm512_cmp_pd_mask(cost, *vmin, _CMP_EQ_OQ) &
+                         _mm512_cmp_pd_mask(uvec, *vidx, _CMP_LT_OQ));
     *vmin = _mm512_mask_mov_pd(*vmin, lt, cost);
     *vidx = _mm512_mask_mov_pd(*vidx, lt, uvec);
+}
+
+/* Everything a scan shares: the node and grid, broadcast. */
+typedef struct scan {
+    bcast c;
+    __m512d ihth, ihw, inf, half, one, zero, iota;
+    __m256i nw, ilim, jlim; /* nearest: n - 1; bilinear: n - 2 */
+    const double *tau, *V;
+    int32_t hi;
+} scan;
+
+/* Controls u..min(u+7, hi), nearest node: the costs into the running
+ * per-lane minimum. */
+TGT static inline void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
+                                     __m512d *vidx)
+{
+    __m512d P, th2, w2, v, cost;
+    __m256i i, j, o;
+    const __mmask8 in = lanes(s->tau + u, tail(u, s->hi), &s->c, &P, &th2, &w2);
+    /* in-box lanes: x >= min, so the position is >= 0 */
+    i = _mm512_cvttpd_epi32(_mm512_add_pd(
+        _mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth), s->half));
+    j = _mm512_cvttpd_epi32(_mm512_add_pd(
+        _mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw), s->half));
+    i = _mm256_min_epi32(i, s->ilim);
+    j = _mm256_min_epi32(j, s->jlim);
+    o = _mm256_add_epi32(_mm256_mullo_epi32(i, s->nw), j);
+    v = _mm512_mask_i32gather_pd(s->inf, in, o, s->V, 8);
+    cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
+    keep_min(cost, _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin,
+             vidx);
+}
+
+/* lookup_blend(r0, r1, f) lane-wise, as selects */
+TGT static inline __m512d blend(__m512d r0, __m512d r1, __m512d f,
+                                const scan *s)
+{
+    __m512d a = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(s->one, f), r0),
+                              _mm512_mul_pd(f, r1));
+    a = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(f, s->one, _CMP_GE_OQ), r1);
+    return _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(f, s->zero, _CMP_LE_OQ), r0);
+}
+
+/* The same with the bilinear lookup. */
+TGT static inline void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
+                                      __m512d *vidx)
+{
+    const __m256i zi = _mm256_setzero_si256();
+    __m512d P, th2, w2, ux, uy, fx, fy, r00, r01, r10, r11, v, cost;
+    __m256i i, j, o, o1;
+    const __mmask8 in = lanes(s->tau + u, tail(u, s->hi), &s->c, &P, &th2, &w2);
+    ux = _mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth);
+    uy = _mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw);
+    i = _mm512_cvttpd_epi32(ux);
+    j = _mm512_cvttpd_epi32(uy);
+    i = _mm256_max_epi32(_mm256_min_epi32(i, s->ilim), zi);
+    j = _mm256_max_epi32(_mm256_min_epi32(j, s->jlim), zi);
+    fx = _mm512_sub_pd(ux, _mm512_cvtepi32_pd(i));
+    fy = _mm512_sub_pd(uy, _mm512_cvtepi32_pd(j));
+    fx = _mm512_max_pd(_mm512_min_pd(fx, s->one), s->zero);
+    fy = _mm512_max_pd(_mm512_min_pd(fy, s->one), s->zero);
+    o = _mm256_add_epi32(_mm256_mullo_epi32(i, s->nw), j);
+    o1 = _mm256_add_epi32(o, s->nw);
+    r00 = _mm512_mask_i32gather_pd(s->zero, in, o, s->V, 8);
+    r01 = _mm512_mask_i32gather_pd(s->zero, in, o, s->V + 1, 8);
+    r10 = _mm512_mask_i32gather_pd(s->zero, in, o1, s->V, 8);
+    r11 = _mm512_mask_i32gather_pd(s->zero, in, o1, s->V + 1, 8);
+    v = blend(blend(r00, r01, fy, s), blend(r10, r11, fy, s), fx, s);
+    cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
+    keep_min(cost, _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin,
+             vidx);
+}
+
+/* Lookup index (node or cell) of positions x on one axis, as the chunk
+ * kernels compute it. */
+TGT static inline __m256i axis_index(__m512d x, __m512d min, __m512d ih,
+                                     __m256i lim, int nearest, const scan *s)
+{
+    __m512d pos = _mm512_mul_pd(_mm512_sub_pd(x, min), ih);
+    __m256i i;
+    if (nearest)
+        return _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_add_pd(pos, s->half)), lim);
+    i = _mm512_cvttpd_epi32(pos);
+    return _mm256_max_epi32(_mm256_min_epi32(i, lim), _mm256_setzero_si256());
+}
+
+/* Exact pruning of whole chunks: for the chunks c0..c0+7 (of nch, chunk c
+ * holding controls lo + 8c .. min(lo + 8c + 7, hi)), the mask of those
+ * that could still hold a cost <= best.  Positions and alphas are
+ * monotone in u (every operation of lanes() is), so a chunk's successors
+ * lie between those of its end controls, clamped into the box; if they
+ * span at most two indices on each axis, every value they read lies in
+ * one window of W, so V >= W there.  P is convex with its vertex at av, so
+ * over the chunk's alphas it is >= P at av clamped into their range.
+ * The relative margins (1e-12) are far above the rounding error of these
+ * few operations and of the lanes' own (about 1e-15), so a pruned chunk's
+ * every cost is > best: pruning never drops a tie. */
+TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
+                              int32_t c0,
+                              int32_t nch, double av, double best)
+{
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
+    const int win = KERN_WIN(K->interp);
+    const __m256i cidx = _mm256_add_epi32(_mm256_set1_epi32(c0),
+                                          _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    const __mmask8 valid = tail(c0, nch - 1);
+    const __m256i first = _mm256_add_epi32(_mm256_set1_epi32(lo),
+                                           _mm256_slli_epi32(cidx, 3));
+    const __m256i last = _mm256_min_epi32(_mm256_add_epi32(first, _mm256_set1_epi32(7)),
+                                          _mm256_set1_epi32(s->hi));
+    const __m512d tf = _mm512_mask_i32gather_pd(s->zero, valid, first, s->tau, 8);
+    const __m512d tl = _mm512_mask_i32gather_pd(s->zero, valid, last, s->tau, 8);
+    const bcast *c = &s->c;
+    const __m512d af = _mm512_mul_pd(_mm512_sub_pd(tf, c->a0), c->ia1);
+    const __m512d al = _mm512_mul_pd(_mm512_sub_pd(tl, c->a0), c->ia1);
+    __m512d xf = _mm512_add_pd(c->thw, _mm512_mul_pd(af, c->h2));
+    __m512d xl = _mm512_add_pd(c->thw, _mm512_mul_pd(al, c->h2));
+    __m512d yf = _mm512_add_pd(c->w, _mm512_mul_pd(af, c->dt));
+    __m512d yl = _mm512_add_pd(c->w, _mm512_mul_pd(al, c->dt));
+    __m512d amin, amax, ac, A, Pc, mP, dP, Wv, LB;
+    __m256i ilo, ihi, jlo, jhi, bad, off;
+    __mmask8 ok;
+    xf = _mm512_max_pd(_mm512_min_pd(xf, c->thmax), c->thmin);
+    xl = _mm512_max_pd(_mm512_min_pd(xl, c->thmax), c->thmin);
+    yf = _mm512_max_pd(_mm512_min_pd(yf, c->wmax), c->wmin);
+    yl = _mm512_max_pd(_mm512_min_pd(yl, c->wmax), c->wmin);
+    ilo = axis_index(_mm512_min_pd(xf, xl), c->thmin, s->ihth, s->ilim, nearest, s);
+    ihi = axis_index(_mm512_max_pd(xf, xl), c->thmin, s->ihth, s->ilim, nearest, s);
+    jlo = axis_index(_mm512_min_pd(yf, yl), c->wmin, s->ihw, s->jlim, nearest, s);
+    jhi = axis_index(_mm512_max_pd(yf, yl), c->wmin, s->ihw, s->jlim, nearest, s);
+    bad = _mm256_or_si256(
+        _mm256_cmpgt_epi32(_mm256_sub_epi32(ihi, ilo), _mm256_set1_epi32(1)),
+        _mm256_cmpgt_epi32(_mm256_sub_epi32(jhi, jlo), _mm256_set1_epi32(1)));
+    ok = (__mmask8)(valid & ~_mm256_movemask_ps(_mm256_castsi256_ps(bad)));
+    off = _mm256_add_epi32(
+        _mm256_mullo_epi32(_mm256_min_epi32(ilo, _mm256_set1_epi32(K->nth - win)), s->nw),
+        _mm256_min_epi32(jlo, _mm256_set1_epi32(K->nw - win)));
+    /* chunks without one window: -inf, never pruned */
+    Wv = _mm512_mask_i32gather_pd(_mm512_set1_pd(-INFINITY), ok, off, K->W, 8);
+    amin = _mm512_min_pd(af, al);
+    amax = _mm512_max_pd(af, al);
+    ac = _mm512_max_pd(_mm512_min_pd(_mm512_set1_pd(av), amax), amin);
+    Pc = _mm512_add_pd(c->q0, _mm512_mul_pd(ac, _mm512_add_pd(c->q1, _mm512_mul_pd(ac, c->q2))));
+    A = _mm512_max_pd(_mm512_abs_pd(amin), _mm512_abs_pd(amax));
+    mP = _mm512_mul_pd(_mm512_set1_pd(1e-12),
+                       _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(c->q0),
+                                                   _mm512_mul_pd(_mm512_abs_pd(c->q1), A)),
+                                     _mm512_mul_pd(c->q2, _mm512_mul_pd(A, A))));
+    dP = _mm512_mul_pd(c->dt, _mm512_sub_pd(Pc, mP));
+    LB = _mm512_sub_pd(_mm512_add_pd(dP, Wv),
+                       _mm512_mul_pd(_mm512_set1_pd(1e-12),
+                                     _mm512_add_pd(_mm512_abs_pd(dP), _mm512_abs_pd(Wv))));
+    /* NaN (inf - inf) compares false: kept */
+    return (__mmask8)(valid & ~_mm512_mask_cmp_pd_mask(ok, LB, _mm512_set1_pd(best), _CMP_GT_OQ));
 }
 
 TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                              const kern_node *nd, int32_t lo, int32_t hi,
                              double *best)
 {
-    const __m512d ihth = _mm512_set1_pd(K->ihth), ihw = _mm512_set1_pd(K->ihw);
-    const __m512d inf = _mm512_set1_pd(INFINITY), half = _mm512_set1_pd(0.5);
-    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
-    const __m256i nw = _mm256_set1_epi32(K->nw);
-    const __m512d step8 = _mm512_set1_pd(8.0);
-    __m512d uvec = _mm512_add_pd(_mm512_set1_pd((double)lo),
-                                 _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7));
-    __m512d vmin = inf, vidx = _mm512_set1_pd(-1.0);
-    const __m512d thmin = _mm512_set1_pd(K->thmin), wmin = _mm512_set1_pd(K->wmin);
-    const __m512d dt = _mm512_set1_pd(K->dt);
-    const bcast c = {thmin, _mm512_set1_pd(K->thmax), wmin,
-                     _mm512_set1_pd(K->wmax), dt, _mm512_set1_pd(K->half_dt2),
-                     _mm512_set1_pd(nd->th + nd->w * K->dt), _mm512_set1_pd(nd->w),
-                     _mm512_set1_pd(nd->a0), _mm512_set1_pd(nd->inv_a1),
-                     _mm512_set1_pd(nd->q[0]), _mm512_set1_pd(nd->q[1]),
-                     _mm512_set1_pd(nd->q[2])};
-    int32_t u;
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
+    const double q0 = nd->q[0], q1 = nd->q[1], q2 = nd->q[2];
+    scan s;
+    __m512d vmin, vidx;
+    int32_t u, nch;
 
-    if (K->interp == JDT_INTERP_NEAREST) {
-        const __m256i nth1 = _mm256_set1_epi32(K->nth - 1);
-        const __m256i nw1 = _mm256_set1_epi32(K->nw - 1);
+    s.c.thmin = _mm512_set1_pd(K->thmin);
+    s.c.thmax = _mm512_set1_pd(K->thmax);
+    s.c.wmin = _mm512_set1_pd(K->wmin);
+    s.c.wmax = _mm512_set1_pd(K->wmax);
+    s.c.dt = _mm512_set1_pd(K->dt);
+    s.c.h2 = _mm512_set1_pd(K->half_dt2);
+    s.c.thw = _mm512_set1_pd(nd->th + nd->w * K->dt);
+    s.c.w = _mm512_set1_pd(nd->w);
+    s.c.a0 = _mm512_set1_pd(nd->a0);
+    s.c.ia1 = _mm512_set1_pd(nd->inv_a1);
+    s.c.q0 = _mm512_set1_pd(q0);
+    s.c.q1 = _mm512_set1_pd(q1);
+    s.c.q2 = _mm512_set1_pd(q2);
+    s.ihth = _mm512_set1_pd(K->ihth);
+    s.ihw = _mm512_set1_pd(K->ihw);
+    s.inf = _mm512_set1_pd(INFINITY);
+    s.half = _mm512_set1_pd(0.5);
+    s.one = _mm512_set1_pd(1.0);
+    s.zero = _mm512_setzero_pd();
+    s.iota = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+    s.nw = _mm256_set1_epi32(K->nw);
+    s.ilim = _mm256_set1_epi32(K->nth - (nearest ? 1 : 2));
+    s.jlim = _mm256_set1_epi32(K->nw - (nearest ? 1 : 2));
+    s.tau = K->tau;
+    s.V = V;
+    s.hi = hi;
+    vmin = s.inf;
+    vidx = _mm512_set1_pd(-1.0);
+    nch = (hi - lo) / 8 + 1;
+
+    if (!K->W || nch < 3 || !(q2 > 0.0) || !isfinite(q0 + q1 + q2) ||
+        K->nth < KERN_WIN(K->interp) || K->nw < KERN_WIN(K->interp)) {
         for (u = lo; u <= hi; u += 8) {
-            __m512d P, th2, w2;
-            const __mmask8 in = lanes(K->tau + u, tail(u, hi), &c, &P, &th2, &w2);
-            __m256i i, j, o;
-            __m512d v, cost;
-            /* in-box lanes: x >= min, so the position is >= 0 */
-            i = _mm512_cvttpd_epi32(_mm512_add_pd(
-                _mm512_mul_pd(_mm512_sub_pd(th2, thmin), ihth), half));
-            j = _mm512_cvttpd_epi32(_mm512_add_pd(
-                _mm512_mul_pd(_mm512_sub_pd(w2, wmin), ihw), half));
-            i = _mm256_min_epi32(i, nth1);
-            j = _mm256_min_epi32(j, nw1);
-            o = _mm256_add_epi32(_mm256_mullo_epi32(i, nw), j);
-            v = _mm512_mask_i32gather_pd(inf, in, o, V, 8);
-            cost = _mm512_mask_add_pd(inf, in, _mm512_mul_pd(dt, P), v);
-            keep_min(cost, uvec, &vmin, &vidx);
-            uvec = _mm512_add_pd(uvec, step8);
+            if (nearest)
+                chunk_nearest(&s, u, &vmin, &vidx);
+            else
+                chunk_bilinear(&s, u, &vmin, &vidx);
         }
-    } else {
-        const __m256i nth2 = _mm256_set1_epi32(K->nth - 2);
-        const __m256i nw2 = _mm256_set1_epi32(K->nw - 2);
-        const __m256i zi = _mm256_setzero_si256();
-        for (u = lo; u <= hi; u += 8) {
-            __m512d P, th2, w2;
-            const __mmask8 in = lanes(K->tau + u, tail(u, hi), &c, &P, &th2, &w2);
-            __m512d ux, uy, fx, fy, r00, r01, r10, r11, a, b, v, cost, omfx, omfy;
-            __m256i i, j, o, o1;
-            ux = _mm512_mul_pd(_mm512_sub_pd(th2, thmin), ihth);
-            uy = _mm512_mul_pd(_mm512_sub_pd(w2, wmin), ihw);
-            i = _mm512_cvttpd_epi32(ux);
-            j = _mm512_cvttpd_epi32(uy);
-            i = _mm256_max_epi32(_mm256_min_epi32(i, nth2), zi);
-            j = _mm256_max_epi32(_mm256_min_epi32(j, nw2), zi);
-            fx = _mm512_sub_pd(ux, _mm512_cvtepi32_pd(i));
-            fy = _mm512_sub_pd(uy, _mm512_cvtepi32_pd(j));
-            fx = _mm512_max_pd(_mm512_min_pd(fx, one), zero);
-            fy = _mm512_max_pd(_mm512_min_pd(fy, one), zero);
-            o = _mm256_add_epi32(_mm256_mullo_epi32(i, nw), j);
-            o1 = _mm256_add_epi32(o, nw);
-            r00 = _mm512_mask_i32gather_pd(zero, in, o, V, 8);
-            r01 = _mm512_mask_i32gather_pd(zero, in, o, V + 1, 8);
-            r10 = _mm512_mask_i32gather_pd(zero, in, o1, V, 8);
-            r11 = _mm512_mask_i32gather_pd(zero, in, o1, V + 1, 8);
-            omfy = _mm512_sub_pd(one, fy);
-            omfx = _mm512_sub_pd(one, fx);
-            a = _mm512_add_pd(_mm512_mul_pd(omfy, r00), _mm512_mul_pd(fy, r01));
-            a = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(fy, one, _CMP_GE_OQ), r01);
-            a = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(fy, zero, _CMP_LE_OQ), r00);
-            b = _mm512_add_pd(_mm512_mul_pd(omfy, r10), _mm512_mul_pd(fy, r11));
-            b = _mm512_mask_mov_pd(b, _mm512_cmp_pd_mask(fy, one, _CMP_GE_OQ), r11);
-            b = _mm512_mask_mov_pd(b, _mm512_cmp_pd_mask(fy, zero, _CMP_LE_OQ), r10);
-            v = _mm512_add_pd(_mm512_mul_pd(omfx, a), _mm512_mul_pd(fx, b));
-            v = _mm512_mask_mov_pd(v, _mm512_cmp_pd_mask(fx, one, _CMP_GE_OQ), b);
-            v = _mm512_mask_mov_pd(v, _mm512_cmp_pd_mask(fx, zero, _CMP_LE_OQ), a);
-            cost = _mm512_mask_add_pd(inf, in, _mm512_mul_pd(dt, P), v);
-            keep_min(cost, uvec, &vmin, &vidx);
-            uvec = _mm512_add_pd(uvec, step8);
+        return reduce(vmin, vidx, best);
+    }
+    {
+        /* the chunk of P's vertex first, for a good bound */
+        const double av = -q1 / (2.0 * q2);
+        const double uv = (av / nd->inv_a1 + nd->a0 - K->tau[0]) * K->ihu;
+        const int32_t cv = !(uv > (double)lo) ? 0
+                           : !(uv < (double)hi) ? nch - 1
+                                                : (int32_t)((uv - (double)lo) / 8.0);
+        int32_t c0;
+        double b;
+        if (nearest)
+            chunk_nearest(&s, lo + 8 * cv, &vmin, &vidx);
+        else
+            chunk_bilinear(&s, lo + 8 * cv, &vmin, &vidx);
+        b = _mm512_reduce_min_pd(vmin);
+        for (c0 = 0; c0 < nch; c0 += 8) {
+            unsigned m = survivors(K, &s, lo, c0, nch, av, b);
+            if (cv >= c0 && cv < c0 + 8)
+                m &= ~(1u << (cv - c0));
+            while (m) {
+                const int32_t l = (int32_t)__builtin_ctz(m);
+                m &= m - 1u;
+                if (nearest)
+                    chunk_nearest(&s, lo + 8 * (c0 + l), &vmin, &vidx);
+                else
+                    chunk_bilinear(&s, lo + 8 * (c0 + l), &vmin, &vidx);
+            }
         }
     }
     return reduce(vmin, vidx, best);

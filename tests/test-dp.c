@@ -427,6 +427,20 @@ END_TEST
 /* The pruned solver writes the same bytes as the reference loop over every
  * control, on random grids where controls hit the bounds, successors leave
  * the box and part of the box is infeasible. */
+/* Fast-path variants: 0 the defaults, 1 the portable kernel, 2 the best
+ * kernel with its chunk pruning the other way round for this lookup. */
+static const char *const kernel_names[] = {"best", "portable",
+                                           "best, pruning switched"};
+static void set_kernel(int kern, int interp)
+{
+    unsetenv("JDT_KERNEL");
+    unsetenv("JDT_PRUNE");
+    if (kern == 1)
+        setenv("JDT_KERNEL", "portable", 1);
+    if (kern == 2)
+        setenv("JDT_PRUNE", interp == JDT_INTERP_NEAREST ? "1" : "0", 1);
+}
+
 static void fast_vs_reference(int interp, int n)
 {
     int m, solved = 0;
@@ -471,14 +485,15 @@ static void fast_vs_reference(int interp, int n)
         jdt_solve_options_init(&o);
         o.method = JDT_SOLVE_REFERENCE;
         rb = jdt_solve(&p, pb, &o, NULL, &e);
-        /* the fast path with the CPU's best kernel, then with the portable
-         * one: both must write the reference's bytes */
-        for (kern = 0; kern < 2; kern++) {
-            if (kern)
-                setenv("JDT_KERNEL", "portable", 1);
+        /* the fast path with the CPU's best kernel, with the portable one,
+         * and with the best one's chunk pruning switched the other way (on
+         * for nearest, off for bilinear): all must write the reference's
+         * bytes */
+        for (kern = 0; kern < 3; kern++) {
+            set_kernel(kern, interp);
             o.method = JDT_SOLVE_FAST;
             ra = jdt_solve(&p, pa, &o, NULL, &e);
-            unsetenv("JDT_KERNEL");
+            set_kernel(0, interp);
             ck_assert_int_eq(ra, rb);
             if (ra == JDT_OK) {
                 solved += kern == 0;
@@ -489,7 +504,7 @@ static void fast_vs_reference(int interp, int n)
                               "problem %d (%s, %s kernel): fast and reference "
                               "files differ",
                               m, interp ? "bilinear" : "nearest",
-                              kern ? "portable" : "best");
+                              kernel_names[kern]);
                 free(a);
                 free(b);
             }
@@ -529,12 +544,11 @@ START_TEST(fast_equals_reference_paper_rows)
         jdt_solve_options_init(&o);
         o.method = JDT_SOLVE_REFERENCE;
         ck_assert_int_eq(jdt_solve(&p, pb, &o, NULL, NULL), JDT_OK);
-        for (kern = 0; kern < 2; kern++) {
-            if (kern)
-                setenv("JDT_KERNEL", "portable", 1);
+        for (kern = 0; kern < 3; kern++) {
+            set_kernel(kern, interp);
             o.method = JDT_SOLVE_FAST;
             ck_assert_int_eq(jdt_solve(&p, pa, &o, NULL, NULL), JDT_OK);
-            unsetenv("JDT_KERNEL");
+            set_kernel(0, interp);
             ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
             ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
             ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);

@@ -6,12 +6,16 @@
  * V(successor), +inf outside the box, the lowest u of the minimum wins.
  * The tables are built to tie: V takes few distinct values and P is often
  * constant (q1 = q2 = 0), so many controls share the minimum exactly, and
- * the intervals have every length mod 8 (masked tails).
+ * the intervals have every length mod 8 (masked tails).  The AVX-512
+ * kernel also runs with its window-minimum table (built here from V by
+ * the definition), whose pruning must not change a bit either; rounds
+ * with P symmetric about its vertex put equal costs in different chunks.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
 #include <check.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,10 +87,26 @@ static int32_t oracle(const kern_grid *K, const double *V, const kern_node *n,
     return arg;
 }
 
+/* W[i nw + j] = min V over the win x win nodes from (i, j). */
+static void window_min(const double *V, int32_t nth, int32_t nw, int win,
+                       double *W)
+{
+    int32_t i, j, a, b;
+    for (i = 0; i + win <= nth; i++)
+        for (j = 0; j + win <= nw; j++) {
+            double m = INFINITY;
+            for (a = 0; a < win; a++)
+                for (b = 0; b < win; b++)
+                    if (V[(i + a) * nw + j + b] < m)
+                        m = V[(i + a) * nw + j + b];
+            W[i * nw + j] = m;
+        }
+}
+
 START_TEST(scan_matches_rule)
 {
     enum { NTH = 23, NW = 17, NU = 61 };
-    static double V[NTH * NW], tau[NU], out[NU];
+    static double V[NTH * NW], W[NTH * NW], tau[NU], out[NU];
     int isa, round, ties = 0, checked = 0;
     for (round = 0; round < 4000; round++) {
         kern_grid K;
@@ -102,7 +122,7 @@ START_TEST(scan_matches_rule)
         K.wmax = 2.0;
         K.ihth = 1.0 / ((K.thmax - K.thmin) / (NTH - 1));
         K.ihw = 1.0 / ((K.wmax - K.wmin) / (NW - 1));
-        K.dt = urand(0.01, 0.2);
+        K.dt = exp(urand(log(0.001), log(0.2)));
         K.half_dt2 = 0.5 * K.dt * K.dt;
         K.nth = NTH;
         K.nw = NW;
@@ -110,13 +130,20 @@ START_TEST(scan_matches_rule)
         for (u = 0; u < NU; u++)
             tau[u] = -10.0 + (double)u * (20.0 / (NU - 1));
         K.tau = tau;
+        K.ihu = (NU - 1) / 20.0;
+        K.W = NULL;
+        window_min(V, NTH, NW, KERN_WIN(K.interp), W);
         n.th = urand(-1.0, 1.0);
         n.w = urand(-2.0, 2.0);
         n.a0 = urand(-3, 3);
         n.inv_a1 = 1.0 / (urand(0, 1) < 0.5 ? urand(0.05, 1) : -urand(0.05, 1));
         n.q[0] = urand(0, 5);
-        if (urand(0, 1) < 0.5) {
+        if (urand(0, 1) < 0.4) {
             n.q[1] = n.q[2] = 0.0; /* P constant: ties everywhere */
+        } else if (urand(0, 1) < 0.5) {
+            n.a0 = 0.0; /* P symmetric in u about the middle control */
+            n.q[1] = 0.0;
+            n.q[2] = urand(0.01, 2);
         } else {
             n.q[2] = urand(0.01, 2);
             n.q[1] = urand(-2, 2);
@@ -126,8 +153,11 @@ START_TEST(scan_matches_rule)
         if (hi > NU - 1)
             hi = NU - 1;
         b = oracle(&K, V, &n, lo, hi, &bb);
-        for (isa = 0; isa < 2; isa++) {
+        for (isa = 0; isa < 3; isa++) {
+            if (isa == 2 && kern_isa() != KERN_ISA_AVX512)
+                break;
             K.isa = isa ? kern_isa() : KERN_ISA_PORTABLE;
+            K.W = isa == 2 ? W : NULL;
             a = kern_scan(&K, V, &n, lo, hi, out, &ba);
             ck_assert_msg(a == b, "round %d isa %d: index %d, rule %d", round,
                           K.isa, a, b);
@@ -149,6 +179,73 @@ START_TEST(scan_matches_rule)
             checked, kern_isa() == KERN_ISA_AVX512 ? "AVX-512" : "portable",
             ties);
     ck_assert_int_gt(ties, 200);
+}
+END_TEST
+
+/* Pruning and exact ties: with dt, tau, a0 and alpha on binary grids, dt P
+ * and V are small exact sums, so a control in a chunk the kernel may prune
+ * often ties the vertex chunk's best exactly, and one at a lower index
+ * must win.  A bound without its margin that prunes on equality fails
+ * this test. */
+START_TEST(prune_keeps_exact_ties)
+{
+    enum { NTH = 9, NW = 17, NU = 81 };
+    static double V[NTH * NW], W[NTH * NW], tau[NU], out[NU];
+    int round, checked = 0, ties = 0;
+    if (kern_isa() != KERN_ISA_AVX512) {
+        fprintf(stderr, "kernel: no AVX-512 on this CPU, pruning not run\n");
+        return;
+    }
+    for (round = 0; round < 20000; round++) {
+        kern_grid K;
+        kern_node n;
+        int32_t lo, hi, u, a, b;
+        double ba, bb, bu;
+        for (u = 0; u < NTH * NW; u++)
+            V[u] = (double)(int)urand(0, 3);
+        K.thmin = -1.0;
+        K.thmax = 1.0;
+        K.wmin = -8.0;
+        K.wmax = 8.0;
+        K.ihth = 4.0;
+        K.ihw = 1.0;
+        K.dt = urand(0, 1) < 0.5 ? 0.125 : 0.0625;
+        K.half_dt2 = 0.5 * K.dt * K.dt;
+        K.nth = NTH;
+        K.nw = NW;
+        K.interp = round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        for (u = 0; u < NU; u++)
+            tau[u] = -10.0 + (double)u * 0.25;
+        K.tau = tau;
+        K.ihu = 4.0;
+        window_min(V, NTH, NW, KERN_WIN(K.interp), W);
+        n.th = 0.25 * (double)(int)urand(-3, 4);
+        n.w = (double)(int)urand(-6, 7);
+        n.a0 = -10.0 + 0.25 * (double)(int)urand(0, NU);
+        n.inv_a1 = (urand(0, 1) < 0.5 ? 1.0 : -1.0) * (urand(0, 1) < 0.5 ? 1.0 : 2.0);
+        n.q[0] = 0.0;
+        n.q[1] = 0.0;
+        n.q[2] = urand(0, 1) < 0.5 ? 16.0 : 32.0;
+        lo = (int32_t)urand(0, 20);
+        hi = NU - 1 - (int32_t)urand(0, 20);
+        b = oracle(&K, V, &n, lo, hi, &bb);
+        K.isa = KERN_ISA_AVX512;
+        K.W = W;
+        a = kern_scan(&K, V, &n, lo, hi, out, &ba);
+        ck_assert_msg(a == b, "round %d: index %d, rule %d", round, a, b);
+        ck_assert_msg(memcmp(&ba, &bb, sizeof ba) == 0,
+                      "round %d: cost %.17g, rule %.17g", round, ba, bb);
+        checked++;
+        if (b >= 0)
+            for (u = b + 1; u <= hi; u++)
+                if (oracle(&K, V, &n, u, u, &bu) >= 0 && bu == bb) {
+                    ties++;
+                    break;
+                }
+    }
+    fprintf(stderr, "kernel: %d pruned scans checked, %d with a tied minimum\n",
+            checked, ties);
+    ck_assert_int_gt(ties, 40);
 }
 END_TEST
 
@@ -178,6 +275,7 @@ int main(void)
     Suite *s = suite_create("kernel");
     TCase *tc = tcase_create("scan");
     tcase_add_test(tc, scan_matches_rule);
+    tcase_add_test(tc, prune_keeps_exact_ties);
     tcase_add_test(tc, crc32c_same_everywhere);
     suite_add_tcase(s, tc);
     return test_run(s);

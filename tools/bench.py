@@ -40,6 +40,7 @@ def run_case(exe: str, args, out: Path, env=None) -> dict:
         os.dup2(fd, 1)
         e = dict(os.environ)
         e.pop("JDT_KERNEL", None)
+        e.pop("JDT_PRUNE", None)
         e.update(env or {})
         os.execve(exe, [exe] + args + ["-q", "-o", str(out)], e)
     peak_anon = peak_file = 0
@@ -160,6 +161,10 @@ def main() -> int:
             for threads in (1, 2):
                 cases.append((interp, crit, "fast", threads, "best"))
         cases.append((interp, "P1", "fast", 2, "portable"))
+        # the AVX-512 kernel's chunk pruning the other way round (default:
+        # on for bilinear, off for nearest); the same kernel elsewhere
+        cases.append((interp, "P1", "fast", 2,
+                      "best, pruning on" if interp == "nearest" else "best, pruning off"))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
             cases.append((interp, "P1", "reference", 1, "best"))
@@ -169,7 +174,9 @@ def main() -> int:
             args = ["--preset", "paper", "--interp", interp, "--criterion", crit,
                     "--method", method, "--threads", str(threads), "--stages", str(stages),
                     "--theta3-n", str(nth)]
-            env = {"JDT_KERNEL": "portable"} if kernel == "portable" else {}
+            env = ({"JDT_KERNEL": "portable"} if kernel == "portable" else
+                   {"JDT_PRUNE": "1" if kernel.endswith(" on") else "0"} if "pruning" in kernel
+                   else {})
             r = run_case(solve, args, Path(tmp) / "b.jdtp", env)
             r.update(interp=interp, criterion=crit, method=method, threads=threads,
                      kernel=kernel, pairs_per_s=pairs / r["wall_s"])
