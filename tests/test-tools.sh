@@ -338,6 +338,270 @@ assert max(p["max_error"]) > 10 * max(i["max_error"]), (i, p)
     expect "control without a policy" 2 "missing POLICY" -- "$CONTROL"
     expect "control --bandwidth 0" 2 "--bandwidth" -- "$CONTROL" --bandwidth 0 whole.jdtp
     expect "control on a missing file" 1 "nope.jdtp" "JDT_E_OPEN" -- "$CONTROL" nope.jdtp
+    expect "control --reference bogus" 2 "--reference" '"bogus"' -- \
+        "$CONTROL" --reference bogus whole.jdtp
+    expect "control --legs 0" 2 "--legs" '"0"' -- "$CONTROL" --reference pinv --legs 0 whole.jdtp
+    expect "control --legs x" 2 "--legs" '"x"' -- "$CONTROL" --reference pinv --legs x whole.jdtp
+    expect "control --legs 2 with the dp reference" 2 "--legs" "pinv or local" -- \
+        "$CONTROL" --legs 2 whole.jdtp
+    expect "control --feedback --reference pinv" 2 "--feedback" "pinv" -- \
+        "$CONTROL" --feedback --reference pinv whole.jdtp
+    expect "control --rate 1e9 (too many periods)" 2 "--rate" '"1e9"' -- \
+        "$CONTROL" --rate 1e9 whole.jdtp
+    expect "control --reference-csv unwritable" 1 "no-such-dir/r.csv" -- \
+        "$CONTROL" --reference pinv --reference-csv "$W/no-such-dir/r.csv" whole.jdtp
+
+    # The references, against independent arithmetic (check_ref.py: its own
+    # kinematics, uniform-rod dynamics and time profile, in plain Python):
+    #  pinv: the tip on the line, J qd = xd, qd orthogonal to the null space
+    #        of J, ddtheta = d/dt dtheta, and the return leg back to the start;
+    #  local, local-p2: tau_d equals the independent dynamics and ddtheta3 is
+    #        the minimum of |tau_d|^2 (|tau|^2) along the task's constraint
+    #        (finite differences in ddtheta3), the rates are the derivatives
+    #        of the angles; negative control: the pinv motion is not that
+    #        minimum;
+    #  dp: at the stage times the reference is jdt-trace's trace.
+    cat >check_ref.py <<'PYEOF'
+# Independent checks of jdt-control's references: own planar kinematics,
+# own rigid-body dynamics (uniform rods), own time profile; pure Python.
+import csv, json, math, sys
+
+L = (1.0, 0.8, 0.5)
+M = (10.0, 8.0, 5.0)
+T = 1.01
+
+
+def fk(q):
+    a = x = y = 0.0
+    for i in range(3):
+        a += q[i]
+        x += L[i] * math.cos(a)
+        y += L[i] * math.sin(a)
+    return x, y
+
+
+A = fk((0.0, math.radians(30), math.radians(30)))
+B = (1.36, 1.32)
+
+
+def path(t, legs):
+    """tip x, xd, xdd at t on the back-and-forth quintic line"""
+    j = min(int(math.floor(t / T)), legs - 1)
+    u = min(max((t - j * T) / T, 0.0), 1.0)
+    a, b = (A, B) if j % 2 == 0 else (B, A)
+    s = 10 * u**3 - 15 * u**4 + 6 * u**5
+    sd = (30 * u**2 - 60 * u**3 + 30 * u**4) / T
+    sdd = (60 * u - 180 * u**2 + 120 * u**3) / T**2
+    return ([a[i] + (b[i] - a[i]) * s for i in range(2)],
+            [(b[i] - a[i]) * sd for i in range(2)],
+            [(b[i] - a[i]) * sdd for i in range(2)])
+
+
+def phis(q):
+    return [q[0], q[0] + q[1], q[0] + q[1] + q[2]]
+
+
+def jac(q):
+    p = phis(q)
+    return [[-sum(L[i] * math.sin(p[i]) for i in range(k, 3)) for k in range(3)],
+            [sum(L[i] * math.cos(p[i]) for i in range(k, 3)) for k in range(3)]]
+
+
+def jdot_qd(q, qd):
+    p, w = phis(q), phis(qd)
+    return [-sum(L[i] * w[i] ** 2 * math.cos(p[i]) for i in range(3)),
+            -sum(L[i] * w[i] ** 2 * math.sin(p[i]) for i in range(3))]
+
+
+def inertia(q):
+    """D = sum m Jv^T Jv + (m l^2 / 12) Jw^T Jw over the links' centres"""
+    p = phis(q)
+    D = [[0.0] * 3 for _ in range(3)]
+    for i in range(3):
+        jv = [[0.0] * 3 for _ in range(2)]
+        for k in range(i + 1):
+            jv[0][k] = -sum(L[j] * math.sin(p[j]) for j in range(k, i)) - L[i] / 2 * math.sin(p[i])
+            jv[1][k] = sum(L[j] * math.cos(p[j]) for j in range(k, i)) + L[i] / 2 * math.cos(p[i])
+        for r in range(3):
+            for c in range(3):
+                D[r][c] += M[i] * (jv[0][r] * jv[0][c] + jv[1][r] * jv[1][c])
+                if r <= i and c <= i:
+                    D[r][c] += M[i] * L[i] ** 2 / 12.0
+    return D
+
+
+def coriolis(q, qd):
+    """h_i = sum_jk (dD_ij/dq_k - dD_jk/dq_i / 2) qd_j qd_k, central differences"""
+    e = 1e-6
+    dD = []
+    for k in range(3):
+        qp = list(q); qm = list(q)
+        qp[k] += e; qm[k] -= e
+        Dp, Dm = inertia(qp), inertia(qm)
+        dD.append([[(Dp[r][c] - Dm[r][c]) / (2 * e) for c in range(3)] for r in range(3)])
+    return [sum((dD[k][i][j] - 0.5 * dD[i][j][k]) * qd[j] * qd[k]
+                for j in range(3) for k in range(3)) for i in range(3)]
+
+
+# constant part of D_ii: its mean over theta2, theta3 (the cosines average out)
+grid = [0.0, math.pi / 2, math.pi, 1.5 * math.pi]
+DHAT = [sum(inertia((0.0, a, b))[i][i] for a in grid for b in grid) / 16.0 for i in range(3)]
+
+
+def crit(q, qd, t, legs, alpha, p2):
+    """(|tau_d|^2 or |tau|^2, tau_d) with ddtheta3 = alpha and the tip on the path"""
+    _, _, xdd = path(t, legs)
+    J, c = jac(q), jdot_qd(q, qd)
+    r = [xdd[i] - c[i] - J[i][2] * alpha for i in range(2)]
+    det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
+    qdd = [(r[0] * J[1][1] - J[0][1] * r[1]) / det, (J[0][0] * r[1] - J[1][0] * r[0]) / det, alpha]
+    D, h = inertia(q), coriolis(q, qd)
+    tau = [sum(D[i][j] * qdd[j] for j in range(3)) + h[i] for i in range(3)]
+    td = [tau[i] - DHAT[i] * qdd[i] for i in range(3)]
+    v = tau if p2 else td
+    return sum(x * x for x in v), td
+
+
+def rows(f):
+    return [[float(x) for x in r] for r in list(csv.reader(open(f)))[1:]]
+
+
+def stationary(r, legs, p2):
+    """distance of ddtheta3 to the minimiser of the criterion, by finite differences"""
+    q, qd, a = r[1:4], r[4:7], r[9]
+    e = 1e-2 * (1.0 + abs(a))
+    f0, f1, f2 = (crit(q, qd, r[0], legs, a + d, p2)[0] for d in (-e, 0.0, e))
+    c1, c2 = (f2 - f0) / (2 * e), (f2 - 2 * f1 + f0) / (e * e)
+    return c2, c1 / c2
+
+
+def check_pinv(f, legs):
+    R = rows(f)
+    worst = [0.0] * 4
+    for n, r in enumerate(R):
+        q, qd = r[1:4], r[4:7]
+        x, xd, _ = path(r[0], legs)
+        tip = fk(q)
+        J = jac(q)
+        nul = [J[0][1] * J[1][2] - J[0][2] * J[1][1], J[0][2] * J[1][0] - J[0][0] * J[1][2],
+               J[0][0] * J[1][1] - J[0][1] * J[1][0]]
+        worst[0] = max(worst[0], math.hypot(tip[0] - x[0], tip[1] - x[1]))
+        worst[1] = max(worst[1], max(abs(sum(J[i][k] * qd[k] for k in range(3)) - xd[i]) for i in range(2)))
+        worst[2] = max(worst[2], abs(sum(nul[k] * qd[k] for k in range(3))) / math.sqrt(sum(v * v for v in nul)))
+        h = R[min(n + 1, len(R) - 1)][0] - R[max(n - 1, 0)][0]
+        # central differences of dtheta, except across a reversal (the
+        # jerk changes sign there, so the difference is only O(h))
+        if 0 < n < len(R) - 1 and abs(r[0] - T * round(r[0] / T)) > h:
+            worst[3] = max(worst[3], max(abs(r[7 + k] - (R[n + 1][4 + k] - R[n - 1][4 + k]) / h) for k in range(3)))
+    assert worst[0] < 1e-9, ("pinv tip off the line", worst)
+    assert worst[1] < 1e-9, ("pinv: J qd != xd", worst)
+    assert worst[2] < 1e-9, ("pinv: qd not orthogonal to the null space of J", worst)
+    assert worst[3] < 1e-3, ("pinv: ddtheta is not d/dt dtheta", worst)
+    return worst, R
+
+
+def check_local(f, legs, p2):
+    R = rows(f)
+    worst_td = worst_off = 0.0
+    for r in R[::10]:
+        c2, off = stationary(r, legs, p2)
+        assert c2 > 0, ("not a minimum", r[0], c2)
+        worst_off = max(worst_off, abs(off) / (1.0 + abs(r[9])))
+        _, td = crit(r[1:4], r[4:7], r[0], legs, r[9], 0)
+        worst_td = max(worst_td, max(abs(td[i] - r[10 + i]) / (1.0 + abs(td[i])) for i in range(3)))
+    assert worst_td < 1e-6, ("tau_d differs from the independent dynamics", worst_td)
+    assert worst_off < 1e-6, ("ddtheta3 is not the local minimum", worst_off)
+    return worst_td, worst_off, R
+
+
+def check_derivatives(R, legs):
+    """theta' = dtheta and dtheta' = ddtheta by central differences"""
+    worst = [0.0, 0.0]
+    for n in range(1, len(R) - 1):
+        h = R[n + 1][0] - R[n - 1][0]
+        if abs(R[n][0] - T * round(R[n][0] / T)) <= h:
+            continue  # a reversal: the jerk changes sign, the difference is O(h)
+        for k in range(3):
+            worst[0] = max(worst[0], abs(R[n][4 + k] - (R[n + 1][1 + k] - R[n - 1][1 + k]) / h))
+            worst[1] = max(worst[1], abs(R[n][7 + k] - (R[n + 1][4 + k] - R[n - 1][4 + k]) / h))
+    w = max(max(abs(x) for x in r[4:7]) for r in R)
+    a = max(max(abs(x) for x in r[7:10]) for r in R)
+    assert worst[0] < 1e-4 * (1 + w) and worst[1] < 2e-4 * (1 + a), ("derivatives disagree", worst, w, a)
+
+
+def main(mode, f, js, legs, extra=None):
+    legs = int(legs)
+    d = json.load(open(js))
+    assert d["reference"] == mode and d["legs"] == legs, d
+    if mode == "pinv":
+        _, R = check_pinv(f, legs)
+        # the reverse leg retraces the forward one: back to the start, at rest
+        assert d["bounded"] and d["feasible"], d
+        assert d["final_abs_dtheta3"] < 1e-12 and abs(d["theta3_drift"]) < 1e-6, d
+        # negative control: the pinv motion is not the local minimum of P1
+        assert max(abs(stationary(r, legs, 0)[1]) for r in R[100:-100:50]) > 1e-2
+    elif mode in ("local", "local-p2"):
+        _, _, R = check_local(f, legs, mode == "local-p2")
+        check_derivatives(R, legs)
+        assert d["feasible"] and len(R) == round(legs * T * 1000) + 1, d
+        assert d["int_P1"] > 0 and d["peak_P1"] >= max(r[13] for r in R) * (1 - 1e-12), d
+        w = max(abs(r[6]) for r in R)
+        assert abs(w - d["max_abs_dtheta"][2]) < 1e-12, (w, d)
+        assert d["bounded"] == (max(max(abs(x) for x in r[4:7]) for r in R) <= math.pi + 1e-9), d
+    elif mode == "dp":
+        # at the stage times the reference is the trace of jdt-trace
+        R, tr = rows(f), rows(extra)
+        N = len(tr)
+        dt = tr[1][0] - tr[0][0]
+        worst = 0.0
+        for k in range(N):
+            r = R[int(round(tr[k][0] * 1000))]
+            assert abs(r[0] - tr[k][0]) < 1e-12, (r[0], tr[k][0])
+            cols = range(1, 7) if k == N - 1 else list(range(1, 10)) + [(10, 13), (11, 14), (12, 15)]
+            for c in cols:
+                a, b = (c, c) if isinstance(c, int) else c
+                worst = max(worst, abs(r[a] - tr[k][b]) / (1 + abs(tr[k][b])))
+        assert worst < 1e-9, ("dp reference differs from the trace", worst)
+        assert abs(dt * 1000 - round(dt * 1000)) < 1e-9
+    else:
+        raise SystemExit("unknown mode " + mode)
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:6])
+PYEOF
+    CTL=(--lengths 1,0.8,0.5 --masses 10,8,5 --start-pose 0,30,30 --end 1.36,1.32
+         --duration 1.01 --profile quintic)
+    if [ "$HAVE_PY" = 1 ] &&
+       "$SOLVE" "${SMALL[@]}" "${CTL[@]}" -q -o ctl.jdtp >/dev/null 2>err.txt &&
+       "$TRACE" ctl.jdtp >ctl-trace.csv 2>>err.txt; then
+        for c in "pinv 2" "local 2" "local-p2 1" "dp 1"; do
+            read -r ref legs <<<"$c"
+            if "$CONTROL" --reference "$ref" --legs "$legs" --reference-csv "ref-$ref.csv" \
+                   ctl.jdtp >"ref-$ref.json" 2>err.txt &&
+               python3 check_ref.py "$ref" "ref-$ref.csv" "ref-$ref.json" "$legs" \
+                   ctl-trace.csv 2>>err.txt; then
+                ok "jdt-control --reference $ref (legs $legs) passes the independent check"
+            else
+                bad "jdt-control --reference $ref (legs $legs) passes the independent check" \
+                    "$(head -c 300 "ref-$ref.json")" "$(tail -c 600 err.txt)"
+            fi
+        done
+        # local torque minimisation whips joint 3 beyond the rate limit in
+        # one motion; local |tau_d|^2 minimisation does not
+        if python3 -c '
+import json
+p2, p1 = json.load(open("ref-local-p2.json")), json.load(open("ref-local.json"))
+assert p2["feasible"] and not p2["bounded"] and p2["max_abs_dtheta"][2] > p2["rate_limit"], p2
+assert p1["bounded"] and p1["rms_tip_error"] is not None, p1
+' 2>err.txt; then
+            ok "jdt-control: local-p2 is flagged unbounded, local is bounded"
+        else
+            bad "jdt-control: local-p2 is flagged unbounded, local is bounded" "$(cat err.txt)"
+        fi
+    else
+        echo "skip - jdt-control reference checks (no python3 or no small solve)"
+    fi
 fi
 
 echo "$PASS passed, $FAIL failed"
