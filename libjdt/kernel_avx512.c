@@ -7,9 +7,14 @@
  *    IEEE operations (no FMA), so the costs are the same bits.
  *  - Lanes outside the box, and lanes past hi, never load: the gathers are
  *    masked, and such lanes hold +inf, which never wins.
- *  - Per lane the strict < keeps the first (lowest u) of equal costs; the
- *    final reduction takes the lowest index among the lanes that hold the
- *    minimum, so the result is the lowest u of the whole interval.
+ *  - Per lane the strict < keeps the first (lowest u) of equal costs (in a
+ *    pruned scan, whose chunks come out of order, equal costs keep the
+ *    lower index explicitly); the final reduction takes the lowest index
+ *    among the lanes that hold the minimum, so the result is the lowest u
+ *    of the whole interval.
+ *  - Pruning (kern_grid.W set) skips only chunks whose every cost is
+ *    provably > a cost already found (survivors()), so it never changes
+ *    the minimum or which u of equal costs wins.
  *  - Built only where the compiler supports the target attribute; chosen
  *    at run time by kern_isa() (kernel.c) from the CPU's feature bits.
  */
@@ -64,14 +69,16 @@ TGT static inline __mmask8 tail(int32_t u, int32_t hi)
     return left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
 }
 
-/* Per lane, keep the lower cost and its index; of equal costs the lower
- * index, so chunks may be scanned in any order. */
+/* Per lane, keep the lower cost and its index.  In increasing u (any = 0)
+ * the strict < keeps the first of equal costs; in any order (any = 1) equal
+ * costs keep the lower index explicitly. */
 TGT static inline void keep_min(__m512d cost, __m512d uvec, __m512d *vmin,
-                                __m512d *vidx)
+                                __m512d *vidx, int any)
 {
     const __mmask8 lt = _mm512_cmp_pd_mask(cost, *vmin, _CMP_LT_OQ) |
-                        (_mm512_cmp_pd_mask(cost, *vmin, _CMP_EQ_OQ) &
-                         _mm512_cmp_pd_mask(uvec, *vidx, _CMP_LT_OQ));
+                        (any ? _mm512_cmp_pd_mask(cost, *vmin, _CMP_EQ_OQ) &
+                                   _mm512_cmp_pd_mask(uvec, *vidx, _CMP_LT_OQ)
+                             : (__mmask8)0);
     *vmin = _mm512_mask_mov_pd(*vmin, lt, cost);
     *vidx = _mm512_mask_mov_pd(*vidx, lt, uvec);
 }
@@ -88,7 +95,7 @@ typedef struct scan {
 /* Controls u..min(u+7, hi), nearest node: the costs into the running
  * per-lane minimum. */
 TGT static inline void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
-                                     __m512d *vidx)
+                                     __m512d *vidx, int any)
 {
     __m512d P, th2, w2, v, cost;
     __m256i i, j, o;
@@ -104,7 +111,7 @@ TGT static inline void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
     v = _mm512_mask_i32gather_pd(s->inf, in, o, s->V, 8);
     cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
     keep_min(cost, _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin,
-             vidx);
+             vidx, any);
 }
 
 /* lookup_blend(r0, r1, f) lane-wise, as selects */
@@ -119,7 +126,7 @@ TGT static inline __m512d blend(__m512d r0, __m512d r1, __m512d f,
 
 /* The same with the bilinear lookup. */
 TGT static inline void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
-                                      __m512d *vidx)
+                                      __m512d *vidx, int any)
 {
     const __m256i zi = _mm256_setzero_si256();
     __m512d P, th2, w2, ux, uy, fx, fy, r00, r01, r10, r11, v, cost;
@@ -144,7 +151,7 @@ TGT static inline void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
     v = blend(blend(r00, r01, fy, s), blend(r10, r11, fy, s), fx, s);
     cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
     keep_min(cost, _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin,
-             vidx);
+             vidx, any);
 }
 
 /* Lookup index (node or cell) of positions x on one axis, as the chunk
@@ -274,9 +281,9 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
         K->nth < KERN_WIN(K->interp) || K->nw < KERN_WIN(K->interp)) {
         for (u = lo; u <= hi; u += 8) {
             if (nearest)
-                chunk_nearest(&s, u, &vmin, &vidx);
+                chunk_nearest(&s, u, &vmin, &vidx, 0);
             else
-                chunk_bilinear(&s, u, &vmin, &vidx);
+                chunk_bilinear(&s, u, &vmin, &vidx, 0);
         }
         return reduce(vmin, vidx, best);
     }
@@ -290,9 +297,9 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
         int32_t c0;
         double b;
         if (nearest)
-            chunk_nearest(&s, lo + 8 * cv, &vmin, &vidx);
+            chunk_nearest(&s, lo + 8 * cv, &vmin, &vidx, 1);
         else
-            chunk_bilinear(&s, lo + 8 * cv, &vmin, &vidx);
+            chunk_bilinear(&s, lo + 8 * cv, &vmin, &vidx, 1);
         b = _mm512_reduce_min_pd(vmin);
         for (c0 = 0; c0 < nch; c0 += 8) {
             unsigned m = survivors(K, &s, lo, c0, nch, av, b);
@@ -302,9 +309,9 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                 const int32_t l = (int32_t)__builtin_ctz(m);
                 m &= m - 1u;
                 if (nearest)
-                    chunk_nearest(&s, lo + 8 * (c0 + l), &vmin, &vidx);
+                    chunk_nearest(&s, lo + 8 * (c0 + l), &vmin, &vidx, 1);
                 else
-                    chunk_bilinear(&s, lo + 8 * (c0 + l), &vmin, &vidx);
+                    chunk_bilinear(&s, lo + 8 * (c0 + l), &vmin, &vidx, 1);
             }
         }
     }
