@@ -346,6 +346,22 @@ assert max(p["max_error"]) > 10 * max(i["max_error"]), (i, p)
         "$CONTROL" --legs 2 whole.jdtp
     expect "control --feedback --reference pinv" 2 "--feedback" "pinv" -- \
         "$CONTROL" --feedback --reference pinv whole.jdtp
+    expect "control --feedback-accel --ideal" 2 "--feedback-accel" "--ideal" -- \
+        "$CONTROL" --feedback-accel --ideal whole.jdtp
+    fa=$("$CONTROL" --feedback-accel whole.jdtp 2>err.txt)
+    fb=$("$CONTROL" --feedback whole.jdtp 2>>err.txt)
+    if [ "$HAVE_PY" = 1 ] && python3 -c '
+import json, sys
+a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+assert a["mode"] == "feedback-accel" and b["mode"] == "feedback", (a, b)
+assert a["max_abs_tau"][2] != b["max_abs_tau"][2], (a, b)
+assert a["max_abs_tau"][:2] != b["max_abs_tau"][:2] or a["max_error"] != b["max_error"], (a, b)
+' "$fa" "$fb" 2>>err.txt; then
+        ok "jdt-control --feedback-accel: its own mode, another joint-3 torque"
+    else
+        bad "jdt-control --feedback-accel: its own mode, another joint-3 torque" \
+            "$fa" "$fb" "$(head -c 300 err.txt)"
+    fi
     expect "control --rate 1e9 (too many periods)" 2 "--rate" '"1e9"' -- \
         "$CONTROL" --rate 1e9 whole.jdtp
     expect "control --reference-csv unwritable" 1 "no-such-dir/r.csv" -- \

@@ -95,7 +95,8 @@ def huge(a, solve: str, outdir: Path) -> int:
     """Item 6: theta3 30x finer than the paper's, a policy larger than RAM."""
     import shutil
     nth = a.huge_theta3_n
-    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * 8 + 2 * nth * 101 * 8 + (1 << 26)
+    # policy, slab and cost-to-go scratch, the kernel's window table
+    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * 8 + 3 * nth * 101 * 8 + (1 << 26)
     free = shutil.disk_usage(outdir).free
     print(f"huge grid {nth} x 101 x 301: needs {need / 1e9:.1f} GB on disk "
           f"(policy + cost-to-go scratch), {free / 1e9:.1f} GB free", file=sys.stderr)
@@ -127,6 +128,45 @@ def huge(a, solve: str, outdir: Path) -> int:
     return 0
 
 
+def sweep(a, solve: str, outdir: Path) -> int:
+    """Fixed and per-control cost of a node: one thread, the paper preset
+    with a fifth of its theta3 nodes, 51, 101 and 201 controls over the same
+    torque range; a least-squares line through ns per node against the
+    controls a node."""
+    nth, nw, stages = 2963, 101, 301
+    nodes = nth * nw * (stages - 1)
+    rows = []
+    with tempfile.TemporaryDirectory(dir=outdir) as tmp:
+        for interp in ("nearest", "bilinear"):
+            pts = []
+            for nu in (51, 101, 201):
+                args = ["--preset", "paper", "--interp", interp, "--threads", "1",
+                        "--theta3-n", str(nth), "--tau3-n", str(nu)]
+                r = run_case(solve, args, Path(tmp) / "s.jdtp")
+                pts.append((nu, 1e9 * r["wall_s"] / nodes))
+                print(json.dumps({"interp": interp, "tau3_n": nu, **r}), file=sys.stderr)
+            n = len(pts)
+            mx = sum(x for x, _ in pts) / n
+            my = sum(y for _, y in pts) / n
+            slope = (sum((x - mx) * (y - my) for x, y in pts) /
+                     sum((x - mx) ** 2 for x, _ in pts))
+            rows.append((interp, pts, my - slope * mx, slope))
+    lines = [f"Cost of a node, 1 thread: paper preset with {nth} theta3 nodes "
+             f"({nodes:.3g} nodes), 51 / 101 / 201 controls.", "",
+             "| lookup | ns a node (51 / 101 / 201 controls) | fixed ns a node | ns a control |",
+             "|---|---|---:|---:|"]
+    for interp, pts, a0, b in rows:
+        lines.append(f"| {interp} | {' / '.join('%.1f' % y for _, y in pts)} | "
+                     f"{a0:.1f} | {b:.2f} |")
+    text = "\n".join(lines)
+    print(text)
+    (outdir / "sweep.json").write_text(json.dumps(
+        [{"interp": i, "ns_per_node": [{"tau3_n": x, "ns": y} for x, y in p],
+          "fixed_ns": f, "ns_per_control": b} for i, p, f, b in rows], indent=2) + "\n")
+    print(f"\nwrote {outdir}/sweep.json")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
@@ -143,6 +183,8 @@ def main() -> int:
     ap.add_argument("--huge-theta3-n", type=int, default=444301)
     ap.add_argument("--huge-interp", default="bilinear")
     ap.add_argument("--keep-huge", action="store_true")
+    ap.add_argument("--sweep", action="store_true",
+                    help="only the fixed and per-control cost of a node (51/101/201 controls)")
     ap.add_argument("--queries", type=int, default=1000000,
                     help="jdt_policy_query calls timed by jdt-bench-query")
     a = ap.parse_args()
@@ -151,6 +193,8 @@ def main() -> int:
     outdir.mkdir(parents=True, exist_ok=True)
     if a.huge:
         return huge(a, solve, outdir)
+    if a.sweep:
+        return sweep(a, solve, outdir)
     stages = 301 if a.full else a.stages
     nth, nw, nu = a.theta3_n, 101, 101
     pairs = nth * nw * (stages - 1) * nu

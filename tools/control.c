@@ -40,7 +40,12 @@
  * tau3 at the measured (theta3, dtheta3) (jdt_policy_query) and joints 1
  * and 2 track the references the query gives for that measured state;
  * where the query fails (state off the grid or infeasible) joint 3 falls
- * back to PD on the nominal motion for that period ("query_fallbacks").  The
+ * back to PD on the nominal motion for that period ("query_fallbacks").
+ * --feedback-accel is the same, except that joint 3 realises the policy's
+ * acceleration ddtheta3 at the measured state with its own decoupled
+ * model, tau3 = Dhat_33 ddtheta3, instead of applying the policy's tau3
+ * (which assumes joints 1 and 2 move exactly as the redundancy resolution
+ * says).  The
  * plant is D(q) qdd + h(q, qd) = tau (jdt_inertia, jdt_dynamics), with
  * masses scaled by --mass-error, integrated by RK4 with the torque held
  * over each control period.  --ideal replaces the loops by computed torque
@@ -74,6 +79,8 @@ static const char usage[] =
     "      --mass-error F      plant masses = policy masses * (1 + F)\n"
     "      --theta0-error X    initial error of every joint, rad\n"
     "      --feedback          dp: joint 3 from the policy at the measured state\n"
+    "      --feedback-accel    dp: the same, but joint 3 realises the policy's\n"
+    "                          ddtheta3 through its own loop, Dhat_33 ddtheta3\n"
     "      --ideal             computed torque with the exact model (check)\n"
     "      --csv FILE          write t, errors, tip error and the measured\n"
     "                          joint rates at each period\n"
@@ -439,6 +446,8 @@ int main(int argc, char **argv)
             th0err = cli_double(a, cli_value(argc, argv, &i));
         } else if (!strcmp(a, "--feedback")) {
             feedback = 1;
+        } else if (!strcmp(a, "--feedback-accel")) {
+            feedback = 2;
         } else if (!strcmp(a, "--ideal")) {
             ideal = 1;
         } else if (!strcmp(a, "--csv")) {
@@ -469,10 +478,12 @@ int main(int argc, char **argv)
         cli_usage_error("--legs = \"%s\" needs --reference pinv or local "
                         "(a policy plans one motion)%s", legs_s, "");
     if (feedback && kind != REF_DP)
-        cli_usage_error("--feedback needs --reference dp, not \"%s\"%s",
-                        ref_names[kind], "");
+        cli_usage_error("%s needs --reference dp, not \"%s\"",
+                        feedback == 2 ? "--feedback-accel" : "--feedback",
+                        ref_names[kind]);
     if (feedback && ideal)
-        cli_usage_error("--feedback and --ideal exclude each other%s%s", "", "");
+        cli_usage_error("%s and --ideal exclude each other%s",
+                        feedback == 2 ? "--feedback-accel" : "--feedback", "");
     if ((rc = jdt_policy_open(file, &pol, &e)))
         return cli_fail(rc, &e);
     jdt_policy_problem(pol, &p, NULL);
@@ -656,7 +667,9 @@ int main(int argc, char **argv)
                             dth[i] = c.dtheta[i];
                             ddth[i] = c.ddtheta[i];
                         }
-                        s.tau[2] = c.tau3;
+                        /* the policy's torque, or its acceleration
+                         * through the decoupled joint-3 model */
+                        s.tau[2] = feedback == 2 ? Dhat[2] * c.ddtheta[2] : c.tau3;
                     } else {
                         /* off the grid or infeasible: PD on the nominal motion */
                         nfall++;
@@ -713,7 +726,7 @@ int main(int argc, char **argv)
                p.criterion == JDT_CRITERION_P1 ? "P1" : "P2",
                p.path.profile == JDT_PROFILE_CUBIC ? "cubic" : "quintic",
                ref_names[kind], legs, (double)legs * T,
-               ideal ? "ideal" : feedback ? "feedback" : "track", rate, wn, zeta,
+               ideal ? "ideal" : feedback == 2 ? "feedback-accel" : feedback ? "feedback" : "track", rate, wn, zeta,
                ff ? "true" : "false", merr, noise, th0err);
         printf(", \"feasible\": %s, \"bounded\": %s, \"rate_limit\": %.9g, "
                "\"in_grid\": %s",

@@ -62,15 +62,16 @@ def table_feedback():
           "| RMS joint error (mrad) | max measured abs dtheta3 (rad/s) | query fallbacks "
           "| peak commanded abs tau, joints 1/2/3 (N m) |")
     print("|---|---|---|---:|---:|---|---:|---:|---|")
-    for prof in ("quintic", "cubic"):
-        for flags in ([], ["--theta0-error", "0.01"], ["--mass-error", "0.1"],
-                      ["--mass-error", "-0.1"]):
-            for c in ("P1", "P2"):
-                d = run(POL[prof, c], "--feedback", *flags)
-                print("| %s | %s | %s | %s | %s | %s | %.2f | %d | %s |" % (
-                    prof, flagtext(["--feedback"] + flags), c, mm(d["rms_tip_error"]),
-                    mm(d["max_tip_error"]), mrad(d["rms_error"]), d["max_abs_qd"][2],
-                    d["query_fallbacks"], " / ".join("%.0f" % x for x in d["max_abs_tau"])))
+    for mode in ("--feedback", "--feedback-accel"):
+        for prof in ("quintic", "cubic"):
+            for flags in ([], ["--theta0-error", "0.01"], ["--mass-error", "0.1"],
+                          ["--mass-error", "-0.1"]):
+                for c in ("P1", "P2"):
+                    d = run(POL[prof, c], mode, *flags)
+                    print("| %s | %s | %s | %s | %s | %s | %.2f | %d | %s |" % (
+                        prof, flagtext([mode] + flags), c, mm(d["rms_tip_error"]),
+                        mm(d["max_tip_error"]), mrad(d["rms_error"]), d["max_abs_qd"][2],
+                        d["query_fallbacks"], " / ".join("%.0f" % x for x in d["max_abs_tau"])))
 
 
 def table_saturation():
