@@ -86,6 +86,11 @@ typedef kern_node dp_node;
 /* A worker's buffers: per-node a0, q0, q1 of a row and per-control costs. */
 typedef struct dp_scratch {
     double *a0, *q0, *q1, *cost;
+    /* a row's batch for the AVX-512 kernel (c->prune) */
+    kern_node *nodes;
+    int32_t *lo, *hi, *idx, *arg;
+    double *best, *work;
+    uint32_t *mask;
 } dp_scratch;
 
 /* The exact cost of control u from a node, as the reference loop computes
@@ -213,13 +218,17 @@ static int alpha_to_controls(const dp_ctx *c, const dp_node *n, double alo,
  *     around the vertex, found by the quadratic formula with margins far
  *     above rounding error;
  *  4. that interval is scanned exactly like the reference loop. */
-static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
-                      double *cost, double *best, int32_t *arg)
+/* Step 1 of node_fast: 1 and the padded in-box interval [lo, hi] to scan,
+ * or 0 with *best, *arg final (no control reaches the box, or a degenerate
+ * node scanned by the reference loop). */
+static int node_interval(const dp_ctx *c, const double *Vnext,
+                         const dp_node *n, double *best, int32_t *arg,
+                         int32_t *lo, int32_t *hi, double *alo_out,
+                         double *ahi_out)
 {
     const double dt = c->dt;
     const double *q = n->q;
-    double alo, ahi, a, Vlow, Vsafe, av, Pv, amax, Pmax, b0;
-    int32_t lo, hi, u0, ilo, ihi, jlo, jhi, i2lo, i2hi, j2lo, j2hi;
+    double alo, ahi, a;
 
     *best = INFINITY;
     *arg = -1;
@@ -235,15 +244,28 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
     if (!(isfinite(alo) && isfinite(ahi) && isfinite(n->inv_a1) &&
           q[2] > 0.0 && isfinite(q[0] + q[1] + q[2]))) {
         node_scan(c, Vnext, n, 0, c->nu - 1, 0, best, arg);
-        return;
+        return 0;
     }
     if (alo > ahi) {
         /* empty up to rounding: scan the few controls at the edge */
         const double m = 0.5 * (alo + ahi);
         alo = ahi = m;
     }
-    if (!alpha_to_controls(c, n, alo, ahi, 2, &lo, &hi))
-        return; /* every successor leaves the box */
+    *alo_out = alo;
+    *ahi_out = ahi;
+    return alpha_to_controls(c, n, alo, ahi, 2, lo, hi);
+}
+
+static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
+                      double *cost, double *best, int32_t *arg)
+{
+    const double dt = c->dt;
+    const double *q = n->q;
+    double Vlow, Vsafe, av, Pv, amax, Pmax, b0, alo, ahi;
+    int32_t lo, hi, u0, ilo, ihi, jlo, jhi, i2lo, i2hi, j2lo, j2hi;
+
+    if (!node_interval(c, Vnext, n, best, arg, &lo, &hi, &alo, &ahi))
+        return;
     if (!c->bound) {
         /* eight controls a step: scanning the whole in-box interval costs
          * less than the bound below (measured, README "Speed") */
@@ -327,6 +349,35 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         kern_states(&c->task, &r, p->criterion, c->wnode, c->nw, sc->a0,
                     sc->q0, sc->q1);
         n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+#if defined(JDT_HAVE_AVX512_KERNEL)
+        if (c->prune) {
+            /* the row's scans as one batch (kern_scan_batch_avx512) */
+            int32_t m = 0, t;
+            for (j = 0; j < c->nw; j++) {
+                double best, alo, ahi;
+                int32_t arg;
+                n.w = c->wnode[j];
+                n.a0 = sc->a0[j];
+                n.q[0] = sc->q0[j];
+                n.q[1] = sc->q1[j];
+                if (node_interval(c, Vnext, &n, &best, &arg, &sc->lo[m],
+                                  &sc->hi[m], &alo, &ahi)) {
+                    sc->nodes[m] = n;
+                    sc->idx[m++] = j;
+                } else {
+                    V[j] = best;
+                    ctrl[j] = (int16_t)arg;
+                }
+            }
+            kern_scan_batch_avx512(&c->kg, Vnext, sc->nodes, sc->lo, sc->hi, m,
+                                   sc->best, sc->arg, sc->work, sc->mask);
+            for (t = 0; t < m; t++) {
+                V[sc->idx[t]] = sc->best[t];
+                ctrl[sc->idx[t]] = (int16_t)sc->arg[t];
+            }
+            return 1;
+        }
+#endif
         for (j = 0; j < c->nw; j++) {
             double best = INFINITY;
             int32_t arg = -1;
@@ -458,7 +509,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
-    size_t nodes, vbytes, bbytes, wbytes, mbytes = 0;
+    size_t nodes, vbytes, bbytes, wbytes, bper, mbytes = 0;
+    unsigned char *batch = NULL;
     void *map = NULL;
     double last_ck;
     int32_t N, k, kstart;
@@ -573,11 +625,17 @@ int jdt_solve(const jdt_problem *p, const char *path,
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = malloc((size_t)threads * (3u * (size_t)c.nw + (size_t)c.nu) *
                      sizeof *scratch);
+    /* a thread's batch: work (16 doubles), best, a node; then lo, hi, idx,
+     * arg and mask (4 bytes each), per dtheta3 node */
+    bper = (size_t)c.nw * (17u * sizeof(double) + sizeof(kern_node) +
+                           4u * sizeof(int32_t) + sizeof(uint32_t));
+    if (c.prune)
+        batch = malloc((size_t)threads * bper);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
                    (c.prune && !c.win))) ||
         !feas ||
         !tau || !wnode ||
-        !sc || !scratch) {
+        !sc || !scratch || (c.prune && !batch)) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values", nodes);
         goto out;
@@ -596,6 +654,18 @@ int jdt_solve(const jdt_problem *p, const char *path,
             sc[t].q0 = b + c.nw;
             sc[t].q1 = b + 2 * (size_t)c.nw;
             sc[t].cost = b + 3 * (size_t)c.nw;
+            if (c.prune) {
+                unsigned char *q = batch + (size_t)t * bper;
+                const size_t nw = (size_t)c.nw;
+                sc[t].work = (double *)(void *)q;
+                sc[t].best = sc[t].work + 16 * nw;
+                sc[t].nodes = (kern_node *)(void *)(sc[t].best + nw);
+                sc[t].lo = (int32_t *)(void *)(sc[t].nodes + nw);
+                sc[t].hi = sc[t].lo + nw;
+                sc[t].idx = sc[t].hi + nw;
+                sc[t].arg = sc[t].idx + nw;
+                sc[t].mask = (uint32_t *)(void *)(sc[t].arg + nw);
+            }
         }
         c.wnode = wnode;
         c.kg.tau = tau;
@@ -754,5 +824,6 @@ out:
     free(wnode);
     free(sc);
     free(scratch);
+    free(batch);
     return rc;
 }

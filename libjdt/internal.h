@@ -191,6 +191,12 @@ int kern_isa(void);
 int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                          const kern_node *nd, int32_t lo, int32_t hi,
                          double *best);
+/* kern_scan_avx512 of n nodes nd[t] over [lo[t], hi[t]] into best[t],
+ * arg[t], with the same results; work holds 16 n doubles, mask n words. */
+void kern_scan_batch_avx512(const kern_grid *K, const double *V,
+                            const kern_node *nd, const int32_t *lo,
+                            const int32_t *hi, int32_t n, double *best,
+                            int32_t *arg, double *work, uint32_t *mask);
 #endif
 
 /* ---- problem (problem.c) ---- */

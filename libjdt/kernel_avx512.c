@@ -24,6 +24,9 @@
 #include <immintrin.h>
 
 #define TGT __attribute__((target("avx512f,avx2")))
+/* the scan's pieces are inlined into each entry point, so that the node's
+ * broadcasts and the running minima stay in registers */
+#define INL static inline __attribute__((always_inline))
 
 /* Indices travel as doubles (exact below 2^53), so every mask and blend
  * is plain AVX-512F. */
@@ -44,7 +47,7 @@ typedef struct bcast {
 
 /* Eight controls from tau (lanes in m): P and the successor (th2, w2);
  * returns the lanes of m whose successor lies in the box. */
-TGT static inline __mmask8 lanes(const double *tau, __mmask8 m,
+TGT INL __mmask8 lanes(const double *tau, __mmask8 m,
                                  const bcast *c, __m512d *P, __m512d *th2,
                                  __m512d *w2)
 {
@@ -63,7 +66,7 @@ TGT static inline __mmask8 lanes(const double *tau, __mmask8 m,
 }
 
 /* The lanes of controls u..u+7 that are <= hi. */
-TGT static inline __mmask8 tail(int32_t u, int32_t hi)
+TGT INL __mmask8 tail(int32_t u, int32_t hi)
 {
     const int32_t left = hi - u + 1;
     return left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
@@ -72,7 +75,7 @@ TGT static inline __mmask8 tail(int32_t u, int32_t hi)
 /* Per lane, keep the lower cost and its index.  In increasing u (any = 0)
  * the strict < keeps the first of equal costs; in any order (any = 1) equal
  * costs keep the lower index explicitly. */
-TGT static inline void keep_min(__m512d cost, __m512d uvec, __m512d *vmin,
+TGT INL void keep_min(__m512d cost, __m512d uvec, __m512d *vmin,
                                 __m512d *vidx, int any)
 {
     const __mmask8 lt = _mm512_cmp_pd_mask(cost, *vmin, _CMP_LT_OQ) |
@@ -94,7 +97,7 @@ typedef struct scan {
 
 /* Controls u..min(u+7, hi), nearest node: the costs into the running
  * per-lane minimum. */
-TGT static inline void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
+TGT INL void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
                                      __m512d *vidx, int any)
 {
     __m512d P, th2, w2, v, cost;
@@ -115,7 +118,7 @@ TGT static inline void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
 }
 
 /* lookup_blend(r0, r1, f) lane-wise, as selects */
-TGT static inline __m512d blend(__m512d r0, __m512d r1, __m512d f,
+TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f,
                                 const scan *s)
 {
     __m512d a = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(s->one, f), r0),
@@ -125,7 +128,7 @@ TGT static inline __m512d blend(__m512d r0, __m512d r1, __m512d f,
 }
 
 /* The same with the bilinear lookup. */
-TGT static inline void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
+TGT INL void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
                                       __m512d *vidx, int any)
 {
     const __m256i zi = _mm256_setzero_si256();
@@ -156,7 +159,7 @@ TGT static inline void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
 
 /* Lookup index (node or cell) of positions x on one axis, as the chunk
  * kernels compute it. */
-TGT static inline __m256i axis_index(__m512d x, __m512d min, __m512d ih,
+TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih,
                                      __m256i lim, int nearest, const scan *s)
 {
     __m512d pos = _mm512_mul_pd(_mm512_sub_pd(x, min), ih);
@@ -237,55 +240,74 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
     return (__mmask8)(valid & ~_mm512_mask_cmp_pd_mask(ok, LB, _mm512_set1_pd(best), _CMP_GT_OQ));
 }
 
-TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
-                             const kern_node *nd, int32_t lo, int32_t hi,
-                             double *best)
+/* The broadcasts of one node's scan. */
+TGT INL void scan_init(const kern_grid *K, const double *V,
+                                 const kern_node *nd, int32_t hi, scan *s)
 {
     const int nearest = K->interp == JDT_INTERP_NEAREST;
+    s->c.thmin = _mm512_set1_pd(K->thmin);
+    s->c.thmax = _mm512_set1_pd(K->thmax);
+    s->c.wmin = _mm512_set1_pd(K->wmin);
+    s->c.wmax = _mm512_set1_pd(K->wmax);
+    s->c.dt = _mm512_set1_pd(K->dt);
+    s->c.h2 = _mm512_set1_pd(K->half_dt2);
+    s->c.thw = _mm512_set1_pd(nd->th + nd->w * K->dt);
+    s->c.w = _mm512_set1_pd(nd->w);
+    s->c.a0 = _mm512_set1_pd(nd->a0);
+    s->c.ia1 = _mm512_set1_pd(nd->inv_a1);
+    s->c.q0 = _mm512_set1_pd(nd->q[0]);
+    s->c.q1 = _mm512_set1_pd(nd->q[1]);
+    s->c.q2 = _mm512_set1_pd(nd->q[2]);
+    s->ihth = _mm512_set1_pd(K->ihth);
+    s->ihw = _mm512_set1_pd(K->ihw);
+    s->inf = _mm512_set1_pd(INFINITY);
+    s->half = _mm512_set1_pd(0.5);
+    s->one = _mm512_set1_pd(1.0);
+    s->zero = _mm512_setzero_pd();
+    s->iota = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+    s->nw = _mm256_set1_epi32(K->nw);
+    s->ilim = _mm256_set1_epi32(K->nth - (nearest ? 1 : 2));
+    s->jlim = _mm256_set1_epi32(K->nw - (nearest ? 1 : 2));
+    s->tau = K->tau;
+    s->V = V;
+    s->hi = hi;
+}
+
+TGT INL void chunk(const kern_grid *K, const scan *s, int32_t u,
+                             __m512d *vmin, __m512d *vidx, int any)
+{
+    if (K->interp == JDT_INTERP_NEAREST)
+        chunk_nearest(s, u, vmin, vidx, any);
+    else
+        chunk_bilinear(s, u, vmin, vidx, any);
+}
+
+/* First part of a scan of [lo, hi]: without pruning (no table, P not
+ * convex, few chunks, or more than 32) every chunk in order, returning 0;
+ * with it the vertex chunk, returning the mask of the other chunks that
+ * survive its bound.  The per-lane minima go to *vmin, *vidx. */
+TGT INL uint32_t scan_start(const kern_grid *K, const scan *s,
+                                      const kern_node *nd, int32_t lo,
+                                      int32_t hi, __m512d *vmin,
+                                      __m512d *vidx)
+{
     const double q0 = nd->q[0], q1 = nd->q[1], q2 = nd->q[2];
-    scan s;
-    __m512d vmin, vidx;
-    int32_t u, nch;
-
-    s.c.thmin = _mm512_set1_pd(K->thmin);
-    s.c.thmax = _mm512_set1_pd(K->thmax);
-    s.c.wmin = _mm512_set1_pd(K->wmin);
-    s.c.wmax = _mm512_set1_pd(K->wmax);
-    s.c.dt = _mm512_set1_pd(K->dt);
-    s.c.h2 = _mm512_set1_pd(K->half_dt2);
-    s.c.thw = _mm512_set1_pd(nd->th + nd->w * K->dt);
-    s.c.w = _mm512_set1_pd(nd->w);
-    s.c.a0 = _mm512_set1_pd(nd->a0);
-    s.c.ia1 = _mm512_set1_pd(nd->inv_a1);
-    s.c.q0 = _mm512_set1_pd(q0);
-    s.c.q1 = _mm512_set1_pd(q1);
-    s.c.q2 = _mm512_set1_pd(q2);
-    s.ihth = _mm512_set1_pd(K->ihth);
-    s.ihw = _mm512_set1_pd(K->ihw);
-    s.inf = _mm512_set1_pd(INFINITY);
-    s.half = _mm512_set1_pd(0.5);
-    s.one = _mm512_set1_pd(1.0);
-    s.zero = _mm512_setzero_pd();
-    s.iota = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
-    s.nw = _mm256_set1_epi32(K->nw);
-    s.ilim = _mm256_set1_epi32(K->nth - (nearest ? 1 : 2));
-    s.jlim = _mm256_set1_epi32(K->nw - (nearest ? 1 : 2));
-    s.tau = K->tau;
-    s.V = V;
-    s.hi = hi;
-    vmin = s.inf;
-    vidx = _mm512_set1_pd(-1.0);
-    nch = (hi - lo) / 8 + 1;
-
-    if (!K->W || nch < 3 || !(q2 > 0.0) || !isfinite(q0 + q1 + q2) ||
+    const int32_t nch = (hi - lo) / 8 + 1;
+    uint32_t m = 0;
+    int32_t u;
+    /* the running minima in locals (registers), stored once at the end */
+    __m512d lmin = s->inf, lidx = _mm512_set1_pd(-1.0);
+    if (!K->W || nch < 3 || nch > 32 || !(q2 > 0.0) || !isfinite(q0 + q1 + q2) ||
         K->nth < KERN_WIN(K->interp) || K->nw < KERN_WIN(K->interp)) {
-        for (u = lo; u <= hi; u += 8) {
-            if (nearest)
-                chunk_nearest(&s, u, &vmin, &vidx, 0);
-            else
-                chunk_bilinear(&s, u, &vmin, &vidx, 0);
-        }
-        return reduce(vmin, vidx, best);
+        if (K->interp == JDT_INTERP_NEAREST)
+            for (u = lo; u <= hi; u += 8)
+                chunk_nearest(s, u, &lmin, &lidx, 0);
+        else
+            for (u = lo; u <= hi; u += 8)
+                chunk_bilinear(s, u, &lmin, &lidx, 0);
+        *vmin = lmin;
+        *vidx = lidx;
+        return 0;
     }
     {
         /* the chunk of P's vertex first, for a good bound */
@@ -296,26 +318,64 @@ TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                                                 : (int32_t)((uv - (double)lo) / 8.0);
         int32_t c0;
         double b;
-        if (nearest)
-            chunk_nearest(&s, lo + 8 * cv, &vmin, &vidx, 1);
-        else
-            chunk_bilinear(&s, lo + 8 * cv, &vmin, &vidx, 1);
-        b = _mm512_reduce_min_pd(vmin);
-        for (c0 = 0; c0 < nch; c0 += 8) {
-            unsigned m = survivors(K, &s, lo, c0, nch, av, b);
-            if (cv >= c0 && cv < c0 + 8)
-                m &= ~(1u << (cv - c0));
-            while (m) {
-                const int32_t l = (int32_t)__builtin_ctz(m);
-                m &= m - 1u;
-                if (nearest)
-                    chunk_nearest(&s, lo + 8 * (c0 + l), &vmin, &vidx, 1);
-                else
-                    chunk_bilinear(&s, lo + 8 * (c0 + l), &vmin, &vidx, 1);
-            }
-        }
+        chunk(K, s, lo + 8 * cv, &lmin, &lidx, 1);
+        b = _mm512_reduce_min_pd(lmin);
+        for (c0 = 0; c0 < nch; c0 += 8)
+            m |= (uint32_t)survivors(K, s, lo, c0, nch, av, b) << c0;
+        *vmin = lmin;
+        *vidx = lidx;
+        return m & ~(1u << cv);
+    }
+}
+
+/* The rest: the surviving chunks in m, then the argmin. */
+TGT INL int32_t scan_finish(const kern_grid *K, const scan *s,
+                                      int32_t lo, uint32_t m, __m512d vmin,
+                                      __m512d vidx, double *best)
+{
+    while (m) {
+        const int32_t l = (int32_t)__builtin_ctz(m);
+        m &= m - 1u;
+        chunk(K, s, lo + 8 * l, &vmin, &vidx, 1);
     }
     return reduce(vmin, vidx, best);
+}
+
+TGT int32_t kern_scan_avx512(const kern_grid *K, const double *V,
+                             const kern_node *nd, int32_t lo, int32_t hi,
+                             double *best)
+{
+    scan s;
+    __m512d vmin, vidx;
+    uint32_t m;
+    scan_init(K, V, nd, hi, &s);
+    m = scan_start(K, &s, nd, lo, hi, &vmin, &vidx);
+    return scan_finish(K, &s, lo, m, vmin, vidx, best);
+}
+
+/* n nodes in two passes: every node's vertex chunk and bounds, then every
+ * node's surviving chunks.  The same chunks and results as n calls of
+ * kern_scan_avx512, but no branch waits on a node's own bound. */
+TGT void kern_scan_batch_avx512(const kern_grid *K, const double *V,
+                                const kern_node *nd, const int32_t *lo,
+                                const int32_t *hi, int32_t n, double *best,
+                                int32_t *arg, double *work, uint32_t *mask)
+{
+    scan s;
+    int32_t t;
+    for (t = 0; t < n; t++) {
+        __m512d vmin, vidx;
+        scan_init(K, V, &nd[t], hi[t], &s);
+        mask[t] = scan_start(K, &s, &nd[t], lo[t], hi[t], &vmin, &vidx);
+        _mm512_storeu_pd(work + 16 * (size_t)t, vmin);
+        _mm512_storeu_pd(work + 16 * (size_t)t + 8, vidx);
+    }
+    for (t = 0; t < n; t++) {
+        scan_init(K, V, &nd[t], hi[t], &s);
+        arg[t] = scan_finish(K, &s, lo[t], mask[t],
+                             _mm512_loadu_pd(work + 16 * (size_t)t),
+                             _mm512_loadu_pd(work + 16 * (size_t)t + 8), &best[t]);
+    }
 }
 #else
 typedef int kernel_avx512_empty; /* ISO C: a translation unit is not empty */

@@ -191,7 +191,7 @@ START_TEST(prune_keeps_exact_ties)
 {
     enum { NTH = 9, NW = 17, NU = 81 };
     static double V[NTH * NW], W[NTH * NW], tau[NU], out[NU];
-    int round, checked = 0, ties = 0;
+    int round, checked = 0, ties = 0, batched = 0;
     if (kern_isa() != KERN_ISA_AVX512) {
         fprintf(stderr, "kernel: no AVX-512 on this CPU, pruning not run\n");
         return;
@@ -242,9 +242,37 @@ START_TEST(prune_keeps_exact_ties)
                     ties++;
                     break;
                 }
+#if defined(JDT_HAVE_AVX512_KERNEL)
+        {
+            /* the batch entry point (dp.c's rows): this node and three
+             * others of the same grid, each as the rule says */
+            kern_node nb[4];
+            int32_t blo[4], bhi[4], barg[4], t;
+            double bbest[4], work[64];
+            uint32_t mask[4];
+            for (t = 0; t < 4; t++) {
+                nb[t] = n;
+                if (t) {
+                    nb[t].w = (double)(int)urand(-6, 7);
+                    nb[t].a0 = -10.0 + 0.25 * (double)(int)urand(0, NU);
+                }
+                blo[t] = t ? (int32_t)urand(0, 20) : lo;
+                bhi[t] = t ? NU - 1 - (int32_t)urand(0, 20) : hi;
+            }
+            kern_scan_batch_avx512(&K, V, nb, blo, bhi, 4, bbest, barg, work, mask);
+            for (t = 0; t < 4; t++) {
+                b = oracle(&K, V, &nb[t], blo[t], bhi[t], &bb);
+                ck_assert_msg(barg[t] == b && memcmp(&bbest[t], &bb, sizeof bb) == 0,
+                              "round %d batch node %d: index %d cost %.17g, rule %d %.17g",
+                              round, t, barg[t], bbest[t], b, bb);
+                batched++;
+            }
+        }
+#endif
     }
-    fprintf(stderr, "kernel: %d pruned scans checked, %d with a tied minimum\n",
-            checked, ties);
+    fprintf(stderr, "kernel: %d pruned scans checked, %d with a tied minimum, "
+                    "%d in batches\n",
+            checked, ties, batched);
     ck_assert_int_gt(ties, 40);
 }
 END_TEST
