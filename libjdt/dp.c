@@ -629,6 +629,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
      * arg and mask (4 bytes each), per dtheta3 node */
     bper = (size_t)c.nw * (17u * sizeof(double) + sizeof(kern_node) +
                            4u * sizeof(int32_t) + sizeof(uint32_t));
+    bper = (bper + 63u) / 64u * 64u; /* each thread's block 64-byte aligned */
     if (c.prune)
         batch = malloc((size_t)threads * bper);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
