@@ -457,28 +457,14 @@ static void build_block_min(dp_ctx *c, const double *V, int threads)
  * minimum of V over KERN_WIN x KERN_WIN nodes from each (i, j). */
 static void build_window_min(dp_ctx *c, const double *V, int threads)
 {
-    const int32_t win = KERN_WIN(c->p->interp), nw = c->nw;
+    const int32_t win = KERN_WIN(c->p->interp);
     int32_t i;
     (void)threads;
 #ifdef JDT_HAVE_OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads)
 #endif
-    for (i = 0; i <= c->nth - win; i++) {
-        double *out = c->win + (size_t)i * (size_t)nw;
-        int32_t a, j;
-        for (j = 0; j <= nw - win; j++)
-            out[j] = INFINITY;
-        for (a = 0; a < win; a++) {
-            const double *row = V + (size_t)(i + a) * (size_t)nw;
-            for (j = 0; j <= nw - win; j++) {
-                double m = out[j] < row[j] ? out[j] : row[j];
-                m = m < row[j + 1] ? m : row[j + 1];
-                if (win == 3)
-                    m = m < row[j + 2] ? m : row[j + 2];
-                out[j] = m;
-            }
-        }
-    }
+    for (i = 0; i <= c->nth - win; i++)
+        kern_window(V, c->nw, win, i, c->win + (size_t)i * (size_t)c->nw);
 }
 
 /* The pruning tables of V_{k+1}, before stage k. */
@@ -629,7 +615,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
      * arg and mask (4 bytes each), per dtheta3 node */
     bper = (size_t)c.nw * (17u * sizeof(double) + sizeof(kern_node) +
                            4u * sizeof(int32_t) + sizeof(uint32_t));
-    bper = (bper + 63u) / 64u * 64u; /* each thread's block 64-byte aligned */
+    bper = (bper + 63u) / 64u * 64u; /* blocks a multiple of 64 bytes apart */
     if (c.prune)
         batch = malloc((size_t)threads * bper);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
@@ -638,7 +624,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
         !tau || !wnode ||
         !sc || !scratch || (c.prune && !batch)) {
         rc = err_set(err, JDT_E_NOMEM,
-                     "cannot allocate 2 x %zu cost-to-go values", nodes);
+                     "cannot allocate 2 x %zu cost-to-go values and the "
+                     "solver's tables",
+                     nodes);
         goto out;
     }
     c.term_feas = feas;
@@ -687,7 +675,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     if ((rc = pf_create(path, p, &w, err)))
         goto out;
     if (vmap) {
-        /* large grids: the two cost-to-go stages, the block minima and the
+        /* large grids: the two cost-to-go stages, the pruning table and the
          * stage slab live in file-backed pages, so anonymous memory stays
          * small whatever the grid */
         const size_t sbytes = (nodes * 2u + 63u) / 64u * 64u;
@@ -765,7 +753,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             Vnext = Vcur;
             Vcur = tmp;
         }
-        if (k - 1 < N - 2)
+        if (k > 0 && k - 1 < N - 2)
             build_bounds(&c, Vnext, threads);
         if (o.progress && o.progress(o.userdata, N - k, N)) {
             /* resumable: a last checkpoint, then keep both files */

@@ -151,7 +151,7 @@ typedef struct kern_grid {
     /* Window minima of V_{k+1} for the AVX-512 kernel's exact pruning, or
      * NULL: W[i nw + j] = min V over nodes [i, i+KERN_WIN) x [j, j+KERN_WIN)
      * for i <= nth - KERN_WIN, j <= nw - KERN_WIN, with KERN_WIN 2 (nearest)
-     * or 3 (bilinear); see kern_window(). */
+     * or 3 (bilinear), built row by row by kern_window(). */
     const double *W;
     double ihu;       /* 1 / tau3 step */
 } kern_grid;
@@ -181,6 +181,11 @@ void kern_states(const task_ctx *c, const task_row *r, int criterion,
  * (with *best = +inf) if none is finite. */
 int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
                   int32_t lo, int32_t hi, double *out, double *best);
+/* Row i of kern_grid.W from the stage's cost-to-go V (nw nodes a row):
+ * out[j] = min V over nodes [i, i+win) x [j, j+win), j in [0, nw - win];
+ * win is KERN_WIN(interp), 2 or 3. */
+void kern_window(const double *V, int32_t nw, int32_t win, int32_t i,
+                 double *out);
 
 #define KERN_ISA_PORTABLE 0
 #define KERN_ISA_AVX512 1

@@ -181,6 +181,27 @@ static int32_t first_min(const double *restrict x, int32_t n, double *best)
     return -1; /* unreachable */
 }
 
+/* Row i of the window-minimum table: out[j] = min V over nodes
+ * [i, i+win) x [j, j+win), for j in [0, nw - win]. */
+KERN_CLONES
+void kern_window(const double *restrict V, int32_t nw, int32_t win, int32_t i,
+                 double *restrict out)
+{
+    int32_t a, j;
+    for (j = 0; j <= nw - win; j++)
+        out[j] = INFINITY;
+    for (a = 0; a < win; a++) {
+        const double *row = V + (size_t)(i + a) * (size_t)nw;
+        for (j = 0; j <= nw - win; j++) {
+            double m = out[j] < row[j] ? out[j] : row[j];
+            m = m < row[j + 1] ? m : row[j + 1];
+            if (win == 3)
+                m = m < row[j + 2] ? m : row[j + 2];
+            out[j] = m;
+        }
+    }
+}
+
 int kern_isa(void)
 {
 #if defined(JDT_HAVE_AVX512_KERNEL)

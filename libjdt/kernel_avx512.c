@@ -236,6 +236,8 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
     LB = _mm512_sub_pd(_mm512_add_pd(dP, Wv),
                        _mm512_mul_pd(_mm512_set1_pd(1e-12),
                                      _mm512_add_pd(_mm512_abs_pd(dP), _mm512_abs_pd(Wv))));
+    /* every value read is +inf where the window is: so is every cost */
+    LB = _mm512_mask_mov_pd(LB, _mm512_cmp_pd_mask(Wv, s->inf, _CMP_EQ_OQ), s->inf);
     /* NaN (inf - inf) compares false: kept */
     return (__mmask8)(valid & ~_mm512_mask_cmp_pd_mask(ok, LB, _mm512_set1_pd(best), _CMP_GT_OQ));
 }

@@ -226,6 +226,12 @@ START_TEST(prune_keeps_exact_ties)
         n.q[0] = 0.0;
         n.q[1] = 0.0;
         n.q[2] = urand(0, 1) < 0.5 ? 16.0 : 32.0;
+        if (round % 3 == 2) {
+            /* P convex but flat to rounding: costs tie across chunks,
+             * and the vertex chunk must not win a tie it comes after */
+            n.q[0] = (double)(int)urand(0, 3);
+            n.q[2] = 1e-40;
+        }
         lo = (int32_t)urand(0, 20);
         hi = NU - 1 - (int32_t)urand(0, 20);
         b = oracle(&K, V, &n, lo, hi, &bb);
@@ -277,6 +283,32 @@ START_TEST(prune_keeps_exact_ties)
 }
 END_TEST
 
+/* dp.c's window table (kern_window, row by row) equals the definition. */
+START_TEST(window_rows_match_definition)
+{
+    enum { MAXN = 19 };
+    static double V[MAXN * MAXN], W[MAXN * MAXN], row[MAXN];
+    int round;
+    for (round = 0; round < 2000; round++) {
+        const int32_t nth = 3 + (int32_t)urand(0, MAXN - 3);
+        const int32_t nw = 3 + (int32_t)urand(0, MAXN - 3);
+        const int32_t win = round % 2 ? 3 : 2;
+        int32_t i, j;
+        for (i = 0; i < nth * nw; i++)
+            V[i] = urand(0, 1) < 0.2 ? INFINITY : urand(-5, 5);
+        window_min(V, nth, nw, win, W);
+        for (i = 0; i + win <= nth; i++) {
+            kern_window(V, nw, win, i, row);
+            for (j = 0; j + win <= nw; j++)
+                ck_assert_msg(memcmp(&row[j], &W[i * nw + j], sizeof row[j]) == 0,
+                              "round %d (%d x %d, win %d) at (%d, %d): %.17g, "
+                              "definition %.17g",
+                              round, nth, nw, win, i, j, row[j], W[i * nw + j]);
+        }
+    }
+}
+END_TEST
+
 /* crc32c (SSE4.2 where the CPU has it) equals the portable code on random
  * buffers, lengths and alignments, and gives the standard check value. */
 START_TEST(crc32c_same_everywhere)
@@ -304,6 +336,7 @@ int main(void)
     TCase *tc = tcase_create("scan");
     tcase_add_test(tc, scan_matches_rule);
     tcase_add_test(tc, prune_keeps_exact_ties);
+    tcase_add_test(tc, window_rows_match_definition);
     tcase_add_test(tc, crc32c_same_everywhere);
     suite_add_tcase(s, tc);
     return test_run(s);
