@@ -116,6 +116,11 @@ START_TEST(sigkill_and_resume)
             close(fds[0]);
             r.fd = fds[1];
             r.resumed = &got;
+            /* odd rounds with the AVX-512 kernel's chunk pruning (its
+             * window table is rebuilt from the resumed cost-to-go); the
+             * bytes must not change */
+            if (round % 2)
+                setenv("JDT_PRUNE", "1", 1);
             jdt_solve_options_init(&o);
             o.threads = 1;
             o.resume = 1;
