@@ -75,18 +75,19 @@ def table_feedback():
 
 
 def table_saturation():
-    print("| --tau-max (N m) | mode | policy | periods saturated | RMS error (mrad) "
+    print("| profile | --tau-max (N m) | mode | policy | periods saturated | RMS error (mrad) "
           "| max error (mrad) | RMS tip error (mm) | max tip error (mm) |")
-    print("|---|---|---|---:|---|---|---:|---:|")
-    for lim in ("none", "100,60,10", "80,30,6", "60,22,4"):
-        for mode in ([], ["--feedback"]):
-            for c in ("P1", "P2"):
-                flags = mode + ([] if lim == "none" else ["--tau-max", lim])
-                d = run(POL["quintic", c], *flags)
-                print("| %s | %s | %s | %.1f%% | %s | %s | %s | %s |" % (
-                    lim, "feedback" if mode else "track", c, 100 * d["saturated_fraction"],
-                    mrad(d["rms_error"]), mrad(d["max_error"]), mm(d["rms_tip_error"]),
-                    mm(d["max_tip_error"])))
+    print("|---|---|---|---|---:|---|---|---:|---:|")
+    for prof in ("quintic", "cubic"):
+        for lim in ("none", "100,60,10", "80,30,6", "60,22,4"):
+            for mode in ([], ["--feedback"]):
+                for c in ("P1", "P2"):
+                    flags = mode + ([] if lim == "none" else ["--tau-max", lim])
+                    d = run(POL[prof, c], *flags)
+                    print("| %s | %s | %s | %s | %.1f%% | %s | %s | %s | %s |" % (
+                        prof, lim, "feedback" if mode else "track", c,
+                        100 * d["saturated_fraction"], mrad(d["rms_error"]),
+                        mrad(d["max_error"]), mm(d["rms_tip_error"]), mm(d["max_tip_error"])))
 
 
 REFS = (("dp", "P1", "global DP, P1-optimal"), ("dp", "P2", "global DP, P2-optimal"),
@@ -151,7 +152,7 @@ def csvs():
 if __name__ == "__main__":
     sections = (("Tracking the planned motions", table_tracking),
                 ("The policy in feedback", table_feedback),
-                ("Actuator limits (quintic)", table_saturation),
+                ("Actuator limits", table_saturation),
                 ("Global DP against local baselines (default controller)", table_baselines),
                 ("Baselines over long back-and-forth motions (quintic)", table_long))
     for title, fn in sections:
