@@ -56,8 +56,9 @@ typedef struct dp_ctx {
     int fast;                       /* node_fast for stages k < N-2 */
     int prune;                      /* the AVX-512 kernel prunes chunks */
     int bound;                      /* node_fast prunes with the block-min
-                                       bound (the portable kernel); with
-                                       AVX-512 it scans the in-box interval */
+                                       bound (the portable kernel); the
+                                       AVX-512 kernel scans the in-box
+                                       interval, in chunks if `prune` */
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
     double *bmin;                   /* block minima of V_{k+1} */
     double *win;                    /* window minima of V_{k+1} (kg.W), for
@@ -209,15 +210,6 @@ static int alpha_to_controls(const dp_ctx *c, const dp_node *n, double alo,
     return *lo <= *hi;
 }
 
-/* Exact pruning (same result as node_scan over every control):
- *  1. the controls whose successor can lie in the box form an interval;
- *  2. V over all their successors is >= Vlow, a block-min bound;
- *  3. P is a convex quadratic in the control, so once the control nearest
- *     P's vertex gives a cost `best`, only controls with
- *     dt P(u) + Vlow <= best can do better, and they form an interval
- *     around the vertex, found by the quadratic formula with margins far
- *     above rounding error;
- *  4. that interval is scanned exactly like the reference loop. */
 /* Step 1 of node_fast: 1 and the padded in-box interval [lo, hi] to scan,
  * or 0 with *best, *arg final (no control reaches the box, or a degenerate
  * node scanned by the reference loop). */
@@ -256,6 +248,15 @@ static int node_interval(const dp_ctx *c, const double *Vnext,
     return alpha_to_controls(c, n, alo, ahi, 2, lo, hi);
 }
 
+/* Exact pruning (same result as node_scan over every control):
+ *  1. the controls whose successor can lie in the box form an interval;
+ *  2. V over all their successors is >= Vlow, a block-min bound;
+ *  3. P is a convex quadratic in the control, so once the control nearest
+ *     P's vertex gives a cost `best`, only controls with
+ *     dt P(u) + Vlow <= best can do better, and they form an interval
+ *     around the vertex, found by the quadratic formula with margins far
+ *     above rounding error;
+ *  4. that interval is scanned exactly like the reference loop. */
 static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
                       double *cost, double *best, int32_t *arg)
 {
@@ -319,6 +320,17 @@ static void node_fast(const dp_ctx *c, const double *Vnext, const dp_node *n,
     }
 }
 
+/* Node j of a row whose states kern_states left in sc (th, inv_a1 and
+ * q[2] are the row's). */
+static void row_node(const dp_ctx *c, const dp_scratch *sc, int32_t j,
+                     dp_node *n)
+{
+    n->w = c->wnode[j];
+    n->a0 = sc->a0[j];
+    n->q[0] = sc->q0[j];
+    n->q[1] = sc->q1[j];
+}
+
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.
  * Returns 1 if the row's state is feasible. */
 static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
@@ -349,17 +361,13 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         kern_states(&c->task, &r, p->criterion, c->wnode, c->nw, sc->a0,
                     sc->q0, sc->q1);
         n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-#if defined(JDT_HAVE_AVX512_KERNEL)
         if (c->prune) {
-            /* the row's scans as one batch (kern_scan_batch_avx512) */
+            /* the row's scans as one batch (kern_scan_batch) */
             int32_t m = 0, t;
             for (j = 0; j < c->nw; j++) {
                 double best, alo, ahi;
                 int32_t arg;
-                n.w = c->wnode[j];
-                n.a0 = sc->a0[j];
-                n.q[0] = sc->q0[j];
-                n.q[1] = sc->q1[j];
+                row_node(c, sc, j, &n);
                 if (node_interval(c, Vnext, &n, &best, &arg, &sc->lo[m],
                                   &sc->hi[m], &alo, &ahi)) {
                     sc->nodes[m] = n;
@@ -369,22 +377,18 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
                     ctrl[j] = (int16_t)arg;
                 }
             }
-            kern_scan_batch_avx512(&c->kg, Vnext, sc->nodes, sc->lo, sc->hi, m,
-                                   sc->best, sc->arg, sc->work, sc->mask);
+            kern_scan_batch(&c->kg, Vnext, sc->nodes, sc->lo, sc->hi, m,
+                            sc->best, sc->arg, sc->cost, sc->work, sc->mask);
             for (t = 0; t < m; t++) {
                 V[sc->idx[t]] = sc->best[t];
                 ctrl[sc->idx[t]] = (int16_t)sc->arg[t];
             }
             return 1;
         }
-#endif
         for (j = 0; j < c->nw; j++) {
             double best = INFINITY;
             int32_t arg = -1;
-            n.w = c->wnode[j];
-            n.a0 = sc->a0[j];
-            n.q[0] = sc->q0[j];
-            n.q[1] = sc->q1[j];
+            row_node(c, sc, j, &n);
             node_fast(c, Vnext, &n, sc->cost, &best, &arg);
             V[j] = best;
             ctrl[j] = (int16_t)arg;

@@ -181,6 +181,14 @@ void kern_states(const task_ctx *c, const task_row *r, int criterion,
  * (with *best = +inf) if none is finite. */
 int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
                   int32_t lo, int32_t hi, double *out, double *best);
+/* kern_scan of n nodes nd[t] over [lo[t], hi[t]] into best[t], arg[t]
+ * (out: n_tau3 doubles, for the portable kernel).  The AVX-512 kernel
+ * takes them in two passes (every node's first chunk and bounds, then
+ * the surviving chunks) with work (16 n doubles) and mask (n words). */
+void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
+                     const int32_t *lo, const int32_t *hi, int32_t n,
+                     double *best, int32_t *arg, double *out, double *work,
+                     uint32_t *mask);
 /* Row i of kern_grid.W from the stage's cost-to-go V (nw nodes a row):
  * out[j] = min V over nodes [i, i+win) x [j, j+win), j in [0, nw - win];
  * win is KERN_WIN(interp), 2 or 3. */

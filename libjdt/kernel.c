@@ -224,3 +224,21 @@ int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
     u = first_min(out + lo, hi - lo + 1, best);
     return u < 0 ? -1 : lo + u;
 }
+
+void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
+                     const int32_t *lo, const int32_t *hi, int32_t n,
+                     double *best, int32_t *arg, double *out, double *work,
+                     uint32_t *mask)
+{
+    int32_t t;
+#if defined(JDT_HAVE_AVX512_KERNEL)
+    if (K->isa == KERN_ISA_AVX512) {
+        kern_scan_batch_avx512(K, V, nd, lo, hi, n, best, arg, work, mask);
+        return;
+    }
+#endif
+    (void)work;
+    (void)mask;
+    for (t = 0; t < n; t++)
+        arg[t] = kern_scan(K, V, &nd[t], lo[t], hi[t], out, &best[t]);
+}

@@ -45,19 +45,31 @@ typedef struct bcast {
     __m512d thmin, thmax, wmin, wmax, dt, h2, thw, w, a0, ia1, q0, q1, q2;
 } bcast;
 
-/* Eight controls from tau (lanes in m): P and the successor (th2, w2);
- * returns the lanes of m whose successor lies in the box. */
-TGT INL __mmask8 lanes(const double *tau, __mmask8 m,
-                                 const bcast *c, __m512d *P, __m512d *th2,
-                                 __m512d *w2)
+/* alpha and the successor (th2, w2) of controls t: the one sequence of
+ * operations that the chunks and their bounds (survivors()) share. */
+TGT INL __m512d step(__m512d t, const bcast *c, __m512d *th2, __m512d *w2)
 {
-    const __m512d t = _mm512_maskz_loadu_pd(m, tau);
     const __m512d alpha = _mm512_mul_pd(_mm512_sub_pd(t, c->a0), c->ia1);
-    __mmask8 in = m;
-    *P = _mm512_add_pd(
-        c->q0, _mm512_mul_pd(alpha, _mm512_add_pd(c->q1, _mm512_mul_pd(alpha, c->q2))));
     *th2 = _mm512_add_pd(c->thw, _mm512_mul_pd(alpha, c->h2));
     *w2 = _mm512_add_pd(c->w, _mm512_mul_pd(alpha, c->dt));
+    return alpha;
+}
+
+/* P(alpha) = q0 + alpha (q1 + alpha q2) */
+TGT INL __m512d crit(__m512d alpha, const bcast *c)
+{
+    return _mm512_add_pd(
+        c->q0, _mm512_mul_pd(alpha, _mm512_add_pd(c->q1, _mm512_mul_pd(alpha, c->q2))));
+}
+
+/* Eight controls from tau (lanes in m): P and the successor (th2, w2);
+ * returns the lanes of m whose successor lies in the box. */
+TGT INL __mmask8 lanes(const double *tau, __mmask8 m, const bcast *c,
+                       __m512d *P, __m512d *th2, __m512d *w2)
+{
+    const __m512d alpha = step(_mm512_maskz_loadu_pd(m, tau), c, th2, w2);
+    __mmask8 in = m;
+    *P = crit(alpha, c);
     in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmin, _CMP_GE_OQ);
     in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmax, _CMP_LE_OQ);
     in = _mm512_mask_cmp_pd_mask(in, *w2, c->wmin, _CMP_GE_OQ);
@@ -76,7 +88,7 @@ TGT INL __mmask8 tail(int32_t u, int32_t hi)
  * the strict < keeps the first of equal costs; in any order (any = 1) equal
  * costs keep the lower index explicitly. */
 TGT INL void keep_min(__m512d cost, __m512d uvec, __m512d *vmin,
-                                __m512d *vidx, int any)
+                      __m512d *vidx, int any)
 {
     const __mmask8 lt = _mm512_cmp_pd_mask(cost, *vmin, _CMP_LT_OQ) |
                         (any ? _mm512_cmp_pd_mask(cost, *vmin, _CMP_EQ_OQ) &
@@ -95,21 +107,31 @@ typedef struct scan {
     int32_t hi;
 } scan;
 
+/* Lookup index of positions x on one axis: the nearest node (clamped to
+ * lim = n - 1) or the cell (clamped to [0, lim], lim = n - 2), with the
+ * position (x - min) / step in *pos; the chunks and their bounds share it. */
+TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih, __m256i lim,
+                           int nearest, const scan *s, __m512d *pos)
+{
+    __m256i i;
+    *pos = _mm512_mul_pd(_mm512_sub_pd(x, min), ih);
+    if (nearest)
+        return _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_add_pd(*pos, s->half)), lim);
+    i = _mm512_cvttpd_epi32(*pos);
+    return _mm256_max_epi32(_mm256_min_epi32(i, lim), _mm256_setzero_si256());
+}
+
 /* Controls u..min(u+7, hi), nearest node: the costs into the running
  * per-lane minimum. */
 TGT INL void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
-                                     __m512d *vidx, int any)
+                           __m512d *vidx, int any)
 {
-    __m512d P, th2, w2, v, cost;
+    __m512d P, th2, w2, v, cost, ux, uy;
     __m256i i, j, o;
     const __mmask8 in = lanes(s->tau + u, tail(u, s->hi), &s->c, &P, &th2, &w2);
     /* in-box lanes: x >= min, so the position is >= 0 */
-    i = _mm512_cvttpd_epi32(_mm512_add_pd(
-        _mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth), s->half));
-    j = _mm512_cvttpd_epi32(_mm512_add_pd(
-        _mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw), s->half));
-    i = _mm256_min_epi32(i, s->ilim);
-    j = _mm256_min_epi32(j, s->jlim);
+    i = axis_index(th2, s->c.thmin, s->ihth, s->ilim, 1, s, &ux);
+    j = axis_index(w2, s->c.wmin, s->ihw, s->jlim, 1, s, &uy);
     o = _mm256_add_epi32(_mm256_mullo_epi32(i, s->nw), j);
     v = _mm512_mask_i32gather_pd(s->inf, in, o, s->V, 8);
     cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
@@ -118,8 +140,7 @@ TGT INL void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
 }
 
 /* lookup_blend(r0, r1, f) lane-wise, as selects */
-TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f,
-                                const scan *s)
+TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f, const scan *s)
 {
     __m512d a = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(s->one, f), r0),
                               _mm512_mul_pd(f, r1));
@@ -129,18 +150,13 @@ TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f,
 
 /* The same with the bilinear lookup. */
 TGT INL void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
-                                      __m512d *vidx, int any)
+                            __m512d *vidx, int any)
 {
-    const __m256i zi = _mm256_setzero_si256();
     __m512d P, th2, w2, ux, uy, fx, fy, r00, r01, r10, r11, v, cost;
     __m256i i, j, o, o1;
     const __mmask8 in = lanes(s->tau + u, tail(u, s->hi), &s->c, &P, &th2, &w2);
-    ux = _mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth);
-    uy = _mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw);
-    i = _mm512_cvttpd_epi32(ux);
-    j = _mm512_cvttpd_epi32(uy);
-    i = _mm256_max_epi32(_mm256_min_epi32(i, s->ilim), zi);
-    j = _mm256_max_epi32(_mm256_min_epi32(j, s->jlim), zi);
+    i = axis_index(th2, s->c.thmin, s->ihth, s->ilim, 0, s, &ux);
+    j = axis_index(w2, s->c.wmin, s->ihw, s->jlim, 0, s, &uy);
     fx = _mm512_sub_pd(ux, _mm512_cvtepi32_pd(i));
     fy = _mm512_sub_pd(uy, _mm512_cvtepi32_pd(j));
     fx = _mm512_max_pd(_mm512_min_pd(fx, s->one), s->zero);
@@ -157,23 +173,11 @@ TGT INL void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
              vidx, any);
 }
 
-/* Lookup index (node or cell) of positions x on one axis, as the chunk
- * kernels compute it. */
-TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih,
-                                     __m256i lim, int nearest, const scan *s)
-{
-    __m512d pos = _mm512_mul_pd(_mm512_sub_pd(x, min), ih);
-    __m256i i;
-    if (nearest)
-        return _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_add_pd(pos, s->half)), lim);
-    i = _mm512_cvttpd_epi32(pos);
-    return _mm256_max_epi32(_mm256_min_epi32(i, lim), _mm256_setzero_si256());
-}
-
 /* Exact pruning of whole chunks: for the chunks c0..c0+7 (of nch, chunk c
  * holding controls lo + 8c .. min(lo + 8c + 7, hi)), the mask of those
  * that could still hold a cost <= best.  Positions and alphas are
- * monotone in u (every operation of lanes() is), so a chunk's successors
+ * monotone in u (every operation of step() and axis_index() is, and the
+ * chunks use the same ones), so a chunk's successors
  * lie between those of its end controls, clamped into the box; if they
  * span at most two indices on each axis, every value they read lies in
  * one window of W, so V >= W there.  P is convex with its vertex at av, so
@@ -182,8 +186,7 @@ TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih,
  * few operations and of the lanes' own (about 1e-15), so a pruned chunk's
  * every cost is > best: pruning never drops a tie. */
 TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
-                              int32_t c0,
-                              int32_t nch, double av, double best)
+                              int32_t c0, int32_t nch, double av, double best)
 {
     const int nearest = K->interp == JDT_INTERP_NEAREST;
     const int win = KERN_WIN(K->interp);
@@ -197,12 +200,8 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
     const __m512d tf = _mm512_mask_i32gather_pd(s->zero, valid, first, s->tau, 8);
     const __m512d tl = _mm512_mask_i32gather_pd(s->zero, valid, last, s->tau, 8);
     const bcast *c = &s->c;
-    const __m512d af = _mm512_mul_pd(_mm512_sub_pd(tf, c->a0), c->ia1);
-    const __m512d al = _mm512_mul_pd(_mm512_sub_pd(tl, c->a0), c->ia1);
-    __m512d xf = _mm512_add_pd(c->thw, _mm512_mul_pd(af, c->h2));
-    __m512d xl = _mm512_add_pd(c->thw, _mm512_mul_pd(al, c->h2));
-    __m512d yf = _mm512_add_pd(c->w, _mm512_mul_pd(af, c->dt));
-    __m512d yl = _mm512_add_pd(c->w, _mm512_mul_pd(al, c->dt));
+    __m512d xf, xl, yf, yl, pos;
+    const __m512d af = step(tf, c, &xf, &yf), al = step(tl, c, &xl, &yl);
     __m512d amin, amax, ac, A, Pc, mP, dP, Wv, LB;
     __m256i ilo, ihi, jlo, jhi, bad, off;
     __mmask8 ok;
@@ -210,10 +209,10 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
     xl = _mm512_max_pd(_mm512_min_pd(xl, c->thmax), c->thmin);
     yf = _mm512_max_pd(_mm512_min_pd(yf, c->wmax), c->wmin);
     yl = _mm512_max_pd(_mm512_min_pd(yl, c->wmax), c->wmin);
-    ilo = axis_index(_mm512_min_pd(xf, xl), c->thmin, s->ihth, s->ilim, nearest, s);
-    ihi = axis_index(_mm512_max_pd(xf, xl), c->thmin, s->ihth, s->ilim, nearest, s);
-    jlo = axis_index(_mm512_min_pd(yf, yl), c->wmin, s->ihw, s->jlim, nearest, s);
-    jhi = axis_index(_mm512_max_pd(yf, yl), c->wmin, s->ihw, s->jlim, nearest, s);
+    ilo = axis_index(_mm512_min_pd(xf, xl), c->thmin, s->ihth, s->ilim, nearest, s, &pos);
+    ihi = axis_index(_mm512_max_pd(xf, xl), c->thmin, s->ihth, s->ilim, nearest, s, &pos);
+    jlo = axis_index(_mm512_min_pd(yf, yl), c->wmin, s->ihw, s->jlim, nearest, s, &pos);
+    jhi = axis_index(_mm512_max_pd(yf, yl), c->wmin, s->ihw, s->jlim, nearest, s, &pos);
     bad = _mm256_or_si256(
         _mm256_cmpgt_epi32(_mm256_sub_epi32(ihi, ilo), _mm256_set1_epi32(1)),
         _mm256_cmpgt_epi32(_mm256_sub_epi32(jhi, jlo), _mm256_set1_epi32(1)));
@@ -226,7 +225,7 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
     amin = _mm512_min_pd(af, al);
     amax = _mm512_max_pd(af, al);
     ac = _mm512_max_pd(_mm512_min_pd(_mm512_set1_pd(av), amax), amin);
-    Pc = _mm512_add_pd(c->q0, _mm512_mul_pd(ac, _mm512_add_pd(c->q1, _mm512_mul_pd(ac, c->q2))));
+    Pc = crit(ac, c);
     A = _mm512_max_pd(_mm512_abs_pd(amin), _mm512_abs_pd(amax));
     mP = _mm512_mul_pd(_mm512_set1_pd(1e-12),
                        _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(c->q0),
@@ -244,7 +243,7 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
 
 /* The broadcasts of one node's scan. */
 TGT INL void scan_init(const kern_grid *K, const double *V,
-                                 const kern_node *nd, int32_t hi, scan *s)
+                       const kern_node *nd, int32_t hi, scan *s)
 {
     const int nearest = K->interp == JDT_INTERP_NEAREST;
     s->c.thmin = _mm512_set1_pd(K->thmin);
@@ -276,7 +275,7 @@ TGT INL void scan_init(const kern_grid *K, const double *V,
 }
 
 TGT INL void chunk(const kern_grid *K, const scan *s, int32_t u,
-                             __m512d *vmin, __m512d *vidx, int any)
+                   __m512d *vmin, __m512d *vidx, int any)
 {
     if (K->interp == JDT_INTERP_NEAREST)
         chunk_nearest(s, u, vmin, vidx, any);
@@ -289,9 +288,8 @@ TGT INL void chunk(const kern_grid *K, const scan *s, int32_t u,
  * with it the vertex chunk, returning the mask of the other chunks that
  * survive its bound.  The per-lane minima go to *vmin, *vidx. */
 TGT INL uint32_t scan_start(const kern_grid *K, const scan *s,
-                                      const kern_node *nd, int32_t lo,
-                                      int32_t hi, __m512d *vmin,
-                                      __m512d *vidx)
+                            const kern_node *nd, int32_t lo, int32_t hi,
+                            __m512d *vmin, __m512d *vidx)
 {
     const double q0 = nd->q[0], q1 = nd->q[1], q2 = nd->q[2];
     const int32_t nch = (hi - lo) / 8 + 1;
@@ -331,9 +329,9 @@ TGT INL uint32_t scan_start(const kern_grid *K, const scan *s,
 }
 
 /* The rest: the surviving chunks in m, then the argmin. */
-TGT INL int32_t scan_finish(const kern_grid *K, const scan *s,
-                                      int32_t lo, uint32_t m, __m512d vmin,
-                                      __m512d vidx, double *best)
+TGT INL int32_t scan_finish(const kern_grid *K, const scan *s, int32_t lo,
+                            uint32_t m, __m512d vmin, __m512d vidx,
+                            double *best)
 {
     while (m) {
         const int32_t l = (int32_t)__builtin_ctz(m);

@@ -128,7 +128,7 @@ def huge(a, solve: str, outdir: Path) -> int:
     return 0
 
 
-def sweep(a, solve: str, outdir: Path) -> int:
+def sweep(solve: str, outdir: Path) -> int:
     """Fixed and per-control cost of a node: one thread, the paper preset
     with a fifth of its theta3 nodes, 51, 101 and 201 controls over the same
     torque range; a least-squares line through ns per node against the
@@ -194,7 +194,7 @@ def main() -> int:
     if a.huge:
         return huge(a, solve, outdir)
     if a.sweep:
-        return sweep(a, solve, outdir)
+        return sweep(solve, outdir)
     stages = 301 if a.full else a.stages
     nth, nw, nu = a.theta3_n, 101, 101
     pairs = nth * nw * (stages - 1) * nu

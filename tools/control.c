@@ -392,7 +392,11 @@ int main(int argc, char **argv)
     double rate = 1000.0, wn = 30.0, zeta = 1.0, noise = 0.0, merr = 0.0,
            th0err = 0.0, tmax[3] = {INFINITY, INFINITY, INFINITY};
     long substeps = 4, legs = 1;
-    int ff = 1, feedback = 0, ideal = 0, kind = REF_DP, i, rc;
+    /* feedback mode: off, the policy's tau3, or its ddtheta3 */
+    enum { FB_OFF, FB_TORQUE, FB_ACCEL };
+    static const char *const fb_flags[] = {"", "--feedback", "--feedback-accel"};
+    static const char *const fb_modes[] = {"track", "feedback", "feedback-accel"};
+    int ff = 1, feedback = FB_OFF, ideal = 0, kind = REF_DP, i, rc;
     jdt_policy *pol;
     jdt_problem p;
     jdt_trace_row *rows = NULL;
@@ -445,9 +449,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--theta0-error")) {
             th0err = cli_double(a, cli_value(argc, argv, &i));
         } else if (!strcmp(a, "--feedback")) {
-            feedback = 1;
+            feedback = FB_TORQUE;
         } else if (!strcmp(a, "--feedback-accel")) {
-            feedback = 2;
+            feedback = FB_ACCEL;
         } else if (!strcmp(a, "--ideal")) {
             ideal = 1;
         } else if (!strcmp(a, "--csv")) {
@@ -479,11 +483,10 @@ int main(int argc, char **argv)
                         "(a policy plans one motion)%s", legs_s, "");
     if (feedback && kind != REF_DP)
         cli_usage_error("%s needs --reference dp, not \"%s\"",
-                        feedback == 2 ? "--feedback-accel" : "--feedback",
-                        ref_names[kind]);
+                        fb_flags[feedback], ref_names[kind]);
     if (feedback && ideal)
         cli_usage_error("%s and --ideal exclude each other%s",
-                        feedback == 2 ? "--feedback-accel" : "--feedback", "");
+                        fb_flags[feedback], "");
     if ((rc = jdt_policy_open(file, &pol, &e)))
         return cli_fail(rc, &e);
     jdt_policy_problem(pol, &p, NULL);
@@ -669,7 +672,7 @@ int main(int argc, char **argv)
                         }
                         /* the policy's torque, or its acceleration
                          * through the decoupled joint-3 model */
-                        s.tau[2] = feedback == 2 ? Dhat[2] * c.ddtheta[2] : c.tau3;
+                        s.tau[2] = feedback == FB_ACCEL ? Dhat[2] * c.ddtheta[2] : c.tau3;
                     } else {
                         /* off the grid or infeasible: PD on the nominal motion */
                         nfall++;
@@ -726,7 +729,7 @@ int main(int argc, char **argv)
                p.criterion == JDT_CRITERION_P1 ? "P1" : "P2",
                p.path.profile == JDT_PROFILE_CUBIC ? "cubic" : "quintic",
                ref_names[kind], legs, (double)legs * T,
-               ideal ? "ideal" : feedback == 2 ? "feedback-accel" : feedback ? "feedback" : "track", rate, wn, zeta,
+               ideal ? "ideal" : fb_modes[feedback], rate, wn, zeta,
                ff ? "true" : "false", merr, noise, th0err);
         printf(", \"feasible\": %s, \"bounded\": %s, \"rate_limit\": %.9g, "
                "\"in_grid\": %s",
