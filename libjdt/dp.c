@@ -55,6 +55,9 @@ typedef struct dp_ctx {
     int32_t nth, nw, nu;
     int fast;                       /* node_fast for stages k < N-2 */
     int prune;                      /* the AVX-512 kernel prunes chunks */
+    int rows;                       /* kern_rows_scan: a lane a node */
+    int band;                       /* ... with the band-minimum bound */
+    double *bandtmp;                /* kern_band's rows, nw + 16 a thread */
     int bound;                      /* node_fast prunes with the block-min
                                        bound (the portable kernel); the
                                        AVX-512 kernel scans the in-box
@@ -89,7 +92,7 @@ typedef struct dp_scratch {
     double *a0, *q0, *q1, *cost;
     /* a row's batch for the AVX-512 kernel (c->prune) */
     kern_node *nodes;
-    int32_t *lo, *hi, *idx, *arg;
+    int32_t *lo, *hi, *idx, *arg, *kind;
     double *best, *work;
     uint32_t *mask;
 } dp_scratch;
@@ -331,6 +334,60 @@ static void row_node(const dp_ctx *c, const dp_scratch *sc, int32_t j,
     n->q[1] = sc->q1[j];
 }
 
+/* The row's nodes through kern_rows_scan (a lane a node): their
+ * intervals in one pass (kern_intervals, node_interval's operations),
+ * degenerate nodes by the reference loop. */
+static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
+                      const dp_node *n0, double *V, int16_t *ctrl)
+{
+    kern_rows R;
+    int32_t j, m = 0, t;
+    R.th = n0->th;
+    R.inv_a1 = n0->inv_a1;
+    R.inv_A1 = n0->inv_A1;
+    R.q2 = n0->q[2];
+    R.w = c->wnode;
+    R.q0 = sc->q0;
+    R.q1 = sc->q1;
+    kern_intervals(&c->kg, &R, sc->a0, c->nw, sc->lo, sc->hi, sc->kind);
+    for (j = 0; j < c->nw; j++) {
+        if (sc->kind[j] == 1) {
+            /* compacted in place: m <= j */
+            sc->work[m] = c->wnode[j];
+            sc->a0[m] = sc->a0[j];
+            sc->q0[m] = sc->q0[j];
+            sc->q1[m] = sc->q1[j];
+            sc->lo[m] = sc->lo[j];
+            sc->hi[m] = sc->hi[j];
+            sc->idx[m++] = j;
+        } else if (sc->kind[j] == 0) {
+            V[j] = INFINITY;
+            ctrl[j] = -1;
+        } else {
+            dp_node n = *n0;
+            double best = INFINITY;
+            int32_t arg = -1;
+            n.w = c->wnode[j];
+            n.a0 = sc->a0[j];
+            n.q[0] = sc->q0[j];
+            n.q[1] = sc->q1[j];
+            node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
+            V[j] = best;
+            ctrl[j] = (int16_t)arg;
+        }
+    }
+    R.w = sc->work;
+    R.a0 = sc->a0;
+    R.lo = sc->lo;
+    R.hi = sc->hi;
+    R.n = m;
+    kern_rows_scan(&c->kg, Vnext, &R, sc->best, sc->arg, sc->cost);
+    for (t = 0; t < m; t++) {
+        V[sc->idx[t]] = sc->best[t];
+        ctrl[sc->idx[t]] = (int16_t)sc->arg[t];
+    }
+}
+
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.
  * Returns 1 if the row's state is feasible. */
 static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
@@ -361,6 +418,10 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
         kern_states(&c->task, &r, p->criterion, c->wnode, c->nw, sc->a0,
                     sc->q0, sc->q1);
         n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        if (c->rows) {
+            rows_scan(c, Vnext, sc, &n, V, ctrl);
+            return 1;
+        }
         if (c->prune) {
             /* the row's scans as one batch (kern_scan_batch) */
             int32_t m = 0, t;
@@ -471,11 +532,47 @@ static void build_window_min(dp_ctx *c, const double *V, int threads)
         kern_window(V, c->nw, win, i, c->win + (size_t)i * (size_t)c->nw);
 }
 
+/* Band minima of a finished stage's cost-to-go (kern_grid.B), and its
+ * minimum. */
+static void build_band(dp_ctx *c, const double *V, int threads)
+{
+    const int32_t rows = KERN_BAND_ROWS(c->p->interp);
+    const size_t nodes = (size_t)c->nth * (size_t)c->nw;
+    double m = INFINITY;
+    int32_t i;
+    (void)threads;
+#ifdef JDT_HAVE_OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : m)
+#endif
+    for (i = 0; i < c->nth; i++) {
+#ifdef JDT_HAVE_OPENMP
+        double *tmp = c->bandtmp + (size_t)omp_get_thread_num() * (size_t)(c->nw + KERN_BAND_COLS);
+#else
+        double *tmp = c->bandtmp;
+#endif
+        double *out = c->win + (size_t)i * (size_t)c->nw;
+        int32_t j;
+        kern_band(V, c->nth, c->nw, rows, KERN_BAND_COLS, i, out, tmp);
+        kern_band(V, c->nth, c->nw, rows, KERN_BAND_NARROW, i,
+                  c->win + nodes + (size_t)i * (size_t)c->nw, tmp);
+        for (j = 0; j < c->nw; j += KERN_BAND_COLS)
+            m = out[j] < m ? out[j] : m;
+    }
+    c->kg.B = c->win;
+    c->kg.Bn = c->win + nodes;
+    c->kg.Vmin = m;
+}
+
 /* The pruning tables of V_{k+1}, before stage k. */
 static void build_bounds(dp_ctx *c, const double *V, int threads)
 {
     if (c->bound)
         build_block_min(c, V, threads);
+    if (c->rows) {
+        if (c->band)
+            build_band(c, V, threads);
+        return;
+    }
     if (c->win) {
         build_window_min(c, V, threads);
         c->kg.W = c->win;
@@ -579,7 +676,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
         const int want = e && strcmp(e, "1") == 0 ? 1
                          : e && strcmp(e, "0") == 0 ? 0
                                                     : p->interp == JDT_INTERP_BILINEAR;
-        c.prune = want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
+        const char *k = getenv("JDT_KERNEL");
+        c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
+                 !(k && strcmp(k, "nodes") == 0);
+        c.band = c.rows && !(e && strcmp(e, "0") == 0);
+        c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }
     c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
@@ -605,11 +706,13 @@ int jdt_solve(const jdt_problem *p, const char *path,
     } /* else mapped from a scratch file once the writer exists */
     feas = malloc((size_t)c.nth);
     bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
-    wbytes = c.prune ? nodes * sizeof *c.win : 0;
+    wbytes = c.prune ? nodes * sizeof *c.win : c.band ? 2 * nodes * sizeof *c.win : 0;
     if (!vmap && c.bound)
         c.bmin = malloc(bbytes);
-    if (!vmap && c.prune)
+    if (!vmap && (c.prune || c.band))
         c.win = malloc(wbytes);
+    if (c.band)
+        c.bandtmp = malloc((size_t)threads * (size_t)(c.nw + KERN_BAND_COLS) * sizeof *c.bandtmp);
     tau = malloc((size_t)c.nu * sizeof *tau);
     wnode = malloc((size_t)c.nw * sizeof *wnode);
     sc = malloc((size_t)threads * sizeof *sc);
@@ -618,15 +721,15 @@ int jdt_solve(const jdt_problem *p, const char *path,
     /* a thread's batch: work (16 doubles), best, a node; then lo, hi, idx,
      * arg and mask (4 bytes each), per dtheta3 node */
     bper = (size_t)c.nw * (17u * sizeof(double) + sizeof(kern_node) +
-                           4u * sizeof(int32_t) + sizeof(uint32_t));
+                           5u * sizeof(int32_t) + sizeof(uint32_t));
     bper = (bper + 63u) / 64u * 64u; /* blocks a multiple of 64 bytes apart */
-    if (c.prune)
+    if (c.prune || c.rows)
         batch = malloc((size_t)threads * bper);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
-                   (c.prune && !c.win))) ||
+                   ((c.prune || c.band) && !c.win))) ||
         !feas ||
-        !tau || !wnode ||
-        !sc || !scratch || (c.prune && !batch)) {
+        !tau || !wnode || (c.band && !c.bandtmp) ||
+        !sc || !scratch || ((c.prune || c.rows) && !batch)) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values and the "
                      "solver's tables",
@@ -647,7 +750,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             sc[t].q0 = b + c.nw;
             sc[t].q1 = b + 2 * (size_t)c.nw;
             sc[t].cost = b + 3 * (size_t)c.nw;
-            if (c.prune) {
+            if (c.prune || c.rows) {
                 unsigned char *q = batch + (size_t)t * bper;
                 const size_t nw = (size_t)c.nw;
                 sc[t].work = (double *)(void *)q;
@@ -658,6 +761,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
                 sc[t].idx = sc[t].hi + nw;
                 sc[t].arg = sc[t].idx + nw;
                 sc[t].mask = (uint32_t *)(void *)(sc[t].arg + nw);
+                sc[t].kind = (int32_t *)(void *)(sc[t].mask + nw);
             }
         }
         c.wnode = wnode;
@@ -674,7 +778,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.kg.nw = c.nw;
         c.kg.interp = p->interp;
         c.kg.ihu = 1.0 / c.hu;
+        c.kg.idt = c.idt;
+        c.kg.ihalf_dt2 = c.ihalf_dt2;
+        c.kg.nu = c.nu;
         c.kg.W = NULL;
+        c.kg.B = c.kg.Bn = NULL;
+        c.kg.Vmin = INFINITY;
     }
     if ((rc = pf_create(path, p, &w, err)))
         goto out;
@@ -692,7 +801,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         pf_use_slab(w, (int16_t *)(void *)((unsigned char *)map + vbytes));
         if (c.bound)
             c.bmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes);
-        if (c.prune)
+        if (c.prune || c.band)
             c.win = (double *)(void *)((unsigned char *)map + vbytes + sbytes +
                                        bbytes);
     }
@@ -817,6 +926,7 @@ out:
     free(wnode);
     free(sc);
     free(scratch);
+    free(c.bandtmp);
     free(batch);
     return rc;
 }

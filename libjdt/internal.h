@@ -154,7 +154,22 @@ typedef struct kern_grid {
      * or 3 (bilinear), built row by row by kern_window(). */
     const double *W;
     double ihu;       /* 1 / tau3 step */
+    /* Band minima of V_{k+1} for kern_rows, or NULL:
+     * B[i nw + j] = min V over rows [i, i + KERN_BAND_ROWS(interp)) and
+     * columns [j, j + KERN_BAND_COLS), both cut at the grid's edge, built
+     * row by row by kern_band(); Vmin = min of V_{k+1} over every node. */
+    const double *B, *Bn; /* Bn: the same over KERN_BAND_NARROW columns */
+    double Vmin;
+    double idt, ihalf_dt2; /* dp.c's reciprocals, for kern_intervals */
+    int32_t nu;            /* controls */
 } kern_grid;
+
+/* The band of kern_grid.B: the rows every successor of a node's in-box
+ * controls reads lie in one band if they span at most KERN_BAND_ROWS
+ * rows, the columns in two bands if they span at most 2 KERN_BAND_COLS. */
+#define KERN_BAND_ROWS(interp) ((interp) == JDT_INTERP_NEAREST ? 2 : 3)
+#define KERN_BAND_COLS 16
+#define KERN_BAND_NARROW 4
 
 /* The window of kern_grid.W for a lookup mode: every node one control's
  * successor reads lies in a window from the cell (bilinear) or node
@@ -189,6 +204,34 @@ void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
                      const int32_t *lo, const int32_t *hi, int32_t n,
                      double *best, int32_t *arg, double *out, double *work,
                      uint32_t *mask);
+/* A row's nodes for kern_rows: the row's state th, 1/a1, q[2] and
+ * inv_A1 = 1 / (tau3 step * inv_a1); per node t < n, its dtheta3 w[t],
+ * a0[t], q0[t], q1[t] and the controls [lo[t], hi[t]] that hold every
+ * in-box one (dp.c node_interval). */
+typedef struct kern_rows {
+    double th, inv_a1, q2, inv_A1;
+    const double *w, *a0, *q0, *q1;
+    const int32_t *lo, *hi;
+    int32_t n;
+} kern_rows;
+/* kern_scan of each node of R over [lo[t], hi[t]], into best[t], arg[t]:
+ * the same minimum and lowest index as the reference loop.  The AVX-512
+ * kernel takes eight nodes a vector (a lane a node) and, with K->B set,
+ * scans only the controls that can beat the cost at P's vertex. */
+void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
+                    double *best, int32_t *arg, double *out);
+/* dp.c node_interval for the n nodes of R (a0v[t] their a0), with the
+ * same operations: kind[t] = 1 and the controls [lo[t], hi[t]] that hold
+ * every in-box one; 0 if no control reaches the box (the node's cost is
+ * +inf, control -1); 2 if the node is degenerate (non-finite terms, or P
+ * not strictly convex: the reference loop scans it). */
+void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
+                    int32_t n, int32_t *lo, int32_t *hi, int32_t *kind);
+/* Row i of kern_grid.B (cols KERN_BAND_COLS) or Bn (KERN_BAND_NARROW)
+ * from the stage's cost-to-go V (nth x nw nodes): out[j] for j in
+ * [0, nw); tmp holds nw + cols doubles; cols is a power of two. */
+void kern_band(const double *V, int32_t nth, int32_t nw, int32_t rows,
+               int32_t cols, int32_t i, double *out, double *tmp);
 /* Row i of kern_grid.W from the stage's cost-to-go V (nw nodes a row):
  * out[j] = min V over nodes [i, i+win) x [j, j+win), j in [0, nw - win];
  * win is KERN_WIN(interp), 2 or 3. */
@@ -210,6 +253,8 @@ void kern_scan_batch_avx512(const kern_grid *K, const double *V,
                             const kern_node *nd, const int32_t *lo,
                             const int32_t *hi, int32_t n, double *best,
                             int32_t *arg, double *work, uint32_t *mask);
+void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *R,
+                      double *best, int32_t *arg);
 #endif
 
 /* ---- problem (problem.c) ---- */

@@ -202,11 +202,101 @@ void kern_window(const double *restrict V, int32_t nw, int32_t win, int32_t i,
     }
 }
 
+/* x is finite (x - x is NaN for +-inf and NaN): a select, not a call */
+#define KERN_FINITE(x) ((x) - (x) == 0.0)
+
+/* Branch-free (selects and bitwise ands), so that it vectorises; the
+ * clamps come before the conversions, so every converted value is in
+ * [0, nu - 1] (NaN goes to 0 and is flagged). */
+KERN_CLONES
+void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restrict a0v,
+                    int32_t n, int32_t *restrict lo, int32_t *restrict hi,
+                    int32_t *restrict kind)
+{
+    const double wmin = K->wmin, wmax = K->wmax, thmin = K->thmin,
+                 thmax = K->thmax, dt = K->dt, idt = K->idt,
+                 ih2 = K->ihalf_dt2, umin = K->tau[0], th = R->th,
+                 ia1 = R->inv_a1, iA1 = R->inv_A1, q2 = R->q2;
+    const double *restrict wv = R->w, *restrict q0v = R->q0, *restrict q1v = R->q1;
+    const double top = (double)(K->nu - 1);
+    const int row_ok = KERN_FINITE(ia1) & (q2 > 0.0) & KERN_FINITE(q2);
+    int32_t t;
+    for (t = 0; t < n; t++) {
+        const double w = wv[t];
+        double alo = (wmin - w) * idt, ahi = (wmax - w) * idt;
+        const double b0 = (thmin - th - w * dt) * ih2;
+        const double b1 = (thmax - th - w * dt) * ih2;
+        double A0, u0, u1, m;
+        int ok, any, e;
+        alo = b0 > alo ? b0 : alo;
+        ahi = b1 < ahi ? b1 : ahi;
+        ok = row_ok & KERN_FINITE(alo) & KERN_FINITE(ahi) &
+             KERN_FINITE(q0v[t] + q1v[t] + q2);
+        /* empty up to rounding: the few controls at the edge */
+        m = 0.5 * (alo + ahi);
+        e = alo > ahi;
+        alo = e ? m : alo;
+        ahi = e ? m : ahi;
+        A0 = (umin - a0v[t]) * ia1;
+        u0 = (alo - A0) * iA1;
+        u1 = (ahi - A0) * iA1;
+        m = u0 < u1 ? u0 : u1;
+        u1 = u0 < u1 ? u1 : u0;
+        u0 = m;
+        any = (u1 >= -2.0) & (u0 <= top + 2.0);
+        /* floor and ceil by conversion, on values clamped to [-4, nu + 3]
+         * (NaN to -4) */
+        u0 = u0 >= -4.0 ? u0 : -4.0;
+        u0 = u0 <= top + 4.0 ? u0 : top + 4.0;
+        u1 = u1 >= -4.0 ? u1 : -4.0;
+        u1 = u1 <= top + 4.0 ? u1 : top + 4.0;
+        {
+            const double f = (double)(int32_t)u0, c = (double)(int32_t)u1;
+            u0 = (f > u0 ? f - 1.0 : f) - 2.0;
+            u1 = (c < u1 ? c + 1.0 : c) + 2.0;
+        }
+        u0 = u0 >= 0.0 ? u0 : 0.0;
+        u1 = u1 <= top ? u1 : top;
+        any = any & (u0 <= u1);
+        u0 = u0 <= top ? u0 : 0.0;
+        u1 = u1 >= 0.0 ? u1 : 0.0;
+        {
+            const int32_t l = (int32_t)u0, h = (int32_t)u1;
+            lo[t] = any ? l : 0;
+            hi[t] = any ? h : -1;
+        }
+        kind[t] = ok ? any : 2;
+    }
+}
+
+/* Row i of a band-minimum table: the rows' column minima, then windows
+ * of 2, 4, ... cols columns by doubling (+inf past the last column). */
+KERN_CLONES
+void kern_band(const double *restrict V, int32_t nth, int32_t nw,
+               int32_t rows, int32_t cols, int32_t i, double *restrict out,
+               double *restrict tmp)
+{
+    int32_t a, j, w;
+    for (j = 0; j < nw + cols; j++)
+        tmp[j] = INFINITY;
+    for (a = i; a < i + rows && a < nth; a++) {
+        const double *row = V + (size_t)a * (size_t)nw;
+        for (j = 0; j < nw; j++)
+            tmp[j] = row[j] < tmp[j] ? row[j] : tmp[j];
+    }
+    for (w = 1; w < cols; w *= 2)
+        for (j = 0; j < nw; j++)
+            tmp[j] = tmp[j + w] < tmp[j] ? tmp[j + w] : tmp[j];
+    for (j = 0; j < nw; j++)
+        out[j] = tmp[j];
+}
+
 int kern_isa(void)
 {
 #if defined(JDT_HAVE_AVX512_KERNEL)
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2"))
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+        __builtin_cpu_supports("avx2"))
         return KERN_ISA_AVX512;
 #endif
     return KERN_ISA_PORTABLE;
@@ -241,4 +331,28 @@ void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
     (void)mask;
     for (t = 0; t < n; t++)
         arg[t] = kern_scan(K, V, &nd[t], lo[t], hi[t], out, &best[t]);
+}
+
+void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
+                    double *best, int32_t *arg, double *out)
+{
+    kern_node nd;
+    int32_t t;
+#if defined(JDT_HAVE_AVX512_KERNEL)
+    if (K->isa == KERN_ISA_AVX512) {
+        kern_rows_avx512(K, V, R, best, arg);
+        return;
+    }
+#endif
+    nd.th = R->th;
+    nd.inv_a1 = R->inv_a1;
+    nd.inv_A1 = R->inv_A1;
+    nd.q[2] = R->q2;
+    for (t = 0; t < R->n; t++) {
+        nd.w = R->w[t];
+        nd.a0 = R->a0[t];
+        nd.q[0] = R->q0[t];
+        nd.q[1] = R->q1[t];
+        arg[t] = kern_scan(K, V, &nd, R->lo[t], R->hi[t], out, &best[t]);
+    }
 }

@@ -23,7 +23,7 @@
 #if defined(JDT_HAVE_AVX512_KERNEL)
 #include <immintrin.h>
 
-#define TGT __attribute__((target("avx512f,avx2")))
+#define TGT __attribute__((target("avx512f,avx512dq,avx2")))
 /* the scan's pieces are inlined into each entry point, so that the node's
  * broadcasts and the running minima stay in registers */
 #define INL static inline __attribute__((always_inline))
@@ -62,12 +62,12 @@ TGT INL __m512d crit(__m512d alpha, const bcast *c)
         c->q0, _mm512_mul_pd(alpha, _mm512_add_pd(c->q1, _mm512_mul_pd(alpha, c->q2))));
 }
 
-/* Eight controls from tau (lanes in m): P and the successor (th2, w2);
+/* Eight controls t (lanes in m): P and the successor (th2, w2);
  * returns the lanes of m whose successor lies in the box. */
-TGT INL __mmask8 lanes(const double *tau, __mmask8 m, const bcast *c,
+TGT INL __mmask8 lanes(__m512d t, __mmask8 m, const bcast *c,
                        __m512d *P, __m512d *th2, __m512d *w2)
 {
-    const __m512d alpha = step(_mm512_maskz_loadu_pd(m, tau), c, th2, w2);
+    const __m512d alpha = step(t, c, th2, w2);
     __mmask8 in = m;
     *P = crit(alpha, c);
     in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmin, _CMP_GE_OQ);
@@ -103,22 +103,46 @@ typedef struct scan {
     bcast c;
     __m512d ihth, ihw, inf, half, one, zero, iota;
     __m256i nw, ilim, jlim; /* nearest: n - 1; bilinear: n - 2 */
+    __m512d nwd, ilimd, jlimd; /* the same as doubles */
+    __m512i nwq;
     const double *tau, *V;
     int32_t hi;
 } scan;
 
-/* Lookup index of positions x on one axis: the nearest node (clamped to
- * lim = n - 1) or the cell (clamped to [0, lim], lim = n - 2), with the
- * position (x - min) / step in *pos; the chunks and their bounds share it. */
+/* Lookup index of positions x in the box on one axis: the nearest node
+ * or the cell (clamped to lim = n - 2), with the position (x - min) / step
+ * in *pos; the chunks and their bounds share it.  In the box the position
+ * is in [0, n - 1] up to rounding, so the nearest node is at most n - 1
+ * and the cell at least 0 without a clamp (lanes outside the box are
+ * never read). */
 TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih, __m256i lim,
                            int nearest, const scan *s, __m512d *pos)
 {
     __m256i i;
     *pos = _mm512_mul_pd(_mm512_sub_pd(x, min), ih);
     if (nearest)
-        return _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_add_pd(*pos, s->half)), lim);
+        return _mm512_cvttpd_epi32(_mm512_add_pd(*pos, s->half));
     i = _mm512_cvttpd_epi32(*pos);
-    return _mm256_max_epi32(_mm256_min_epi32(i, lim), _mm256_setzero_si256());
+    return _mm256_min_epi32(i, lim);
+}
+
+/* The costs of controls t (lanes in m), nearest node: +inf in the lanes
+ * outside m or the box.  The node index i nw + j is formed in doubles
+ * (exact integers) from the same truncations as axis_index. */
+TGT INL __m512d cost_nearest(const scan *s, __m512d t, __mmask8 m)
+{
+    __m512d P, th2, w2, v, fi, fj;
+    const __mmask8 in = lanes(t, m, &s->c, &P, &th2, &w2);
+    /* in-box lanes: x >= min, so the position is >= 0 */
+    fi = _mm512_roundscale_pd(
+        _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth), s->half),
+        _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    fj = _mm512_roundscale_pd(
+        _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw), s->half),
+        _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    v = _mm512_mask_i64gather_pd(
+        s->inf, in, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(fi, s->nwd), fj)), s->V, 8);
+    return _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
 }
 
 /* Controls u..min(u+7, hi), nearest node: the costs into the running
@@ -126,17 +150,9 @@ TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih, __m256i lim,
 TGT INL void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
                            __m512d *vidx, int any)
 {
-    __m512d P, th2, w2, v, cost, ux, uy;
-    __m256i i, j, o;
-    const __mmask8 in = lanes(s->tau + u, tail(u, s->hi), &s->c, &P, &th2, &w2);
-    /* in-box lanes: x >= min, so the position is >= 0 */
-    i = axis_index(th2, s->c.thmin, s->ihth, s->ilim, 1, s, &ux);
-    j = axis_index(w2, s->c.wmin, s->ihw, s->jlim, 1, s, &uy);
-    o = _mm256_add_epi32(_mm256_mullo_epi32(i, s->nw), j);
-    v = _mm512_mask_i32gather_pd(s->inf, in, o, s->V, 8);
-    cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
-    keep_min(cost, _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin,
-             vidx, any);
+    const __mmask8 m = tail(u, s->hi);
+    keep_min(cost_nearest(s, _mm512_maskz_loadu_pd(m, s->tau + u), m),
+             _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin, vidx, any);
 }
 
 /* lookup_blend(r0, r1, f) lane-wise, as selects */
@@ -148,29 +164,36 @@ TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f, const scan *s)
     return _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(f, s->zero, _CMP_LE_OQ), r0);
 }
 
-/* The same with the bilinear lookup. */
+/* The same with the bilinear lookup: the cell (trunc, at most n - 2) and
+ * the weights as axis_index and lookup_blend, the index in doubles. */
+TGT INL __m512d cost_bilinear(const scan *s, __m512d t, __mmask8 m)
+{
+    __m512d P, th2, w2, ux, uy, fi, fj, fx, fy, r00, r01, r10, r11, v;
+    __m512i o, o1;
+    const __mmask8 in = lanes(t, m, &s->c, &P, &th2, &w2);
+    ux = _mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth);
+    uy = _mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw);
+    fi = _mm512_min_pd(_mm512_roundscale_pd(ux, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), s->ilimd);
+    fj = _mm512_min_pd(_mm512_roundscale_pd(uy, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), s->jlimd);
+    /* in the box ux >= fi, so the weight is >= 0 */
+    fx = _mm512_min_pd(_mm512_sub_pd(ux, fi), s->one);
+    fy = _mm512_min_pd(_mm512_sub_pd(uy, fj), s->one);
+    o = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(fi, s->nwd), fj));
+    o1 = _mm512_add_epi64(o, s->nwq);
+    r00 = _mm512_mask_i64gather_pd(s->zero, in, o, s->V, 8);
+    r01 = _mm512_mask_i64gather_pd(s->zero, in, o, s->V + 1, 8);
+    r10 = _mm512_mask_i64gather_pd(s->zero, in, o1, s->V, 8);
+    r11 = _mm512_mask_i64gather_pd(s->zero, in, o1, s->V + 1, 8);
+    v = blend(blend(r00, r01, fy, s), blend(r10, r11, fy, s), fx, s);
+    return _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
+}
+
 TGT INL void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
                             __m512d *vidx, int any)
 {
-    __m512d P, th2, w2, ux, uy, fx, fy, r00, r01, r10, r11, v, cost;
-    __m256i i, j, o, o1;
-    const __mmask8 in = lanes(s->tau + u, tail(u, s->hi), &s->c, &P, &th2, &w2);
-    i = axis_index(th2, s->c.thmin, s->ihth, s->ilim, 0, s, &ux);
-    j = axis_index(w2, s->c.wmin, s->ihw, s->jlim, 0, s, &uy);
-    fx = _mm512_sub_pd(ux, _mm512_cvtepi32_pd(i));
-    fy = _mm512_sub_pd(uy, _mm512_cvtepi32_pd(j));
-    fx = _mm512_max_pd(_mm512_min_pd(fx, s->one), s->zero);
-    fy = _mm512_max_pd(_mm512_min_pd(fy, s->one), s->zero);
-    o = _mm256_add_epi32(_mm256_mullo_epi32(i, s->nw), j);
-    o1 = _mm256_add_epi32(o, s->nw);
-    r00 = _mm512_mask_i32gather_pd(s->zero, in, o, s->V, 8);
-    r01 = _mm512_mask_i32gather_pd(s->zero, in, o, s->V + 1, 8);
-    r10 = _mm512_mask_i32gather_pd(s->zero, in, o1, s->V, 8);
-    r11 = _mm512_mask_i32gather_pd(s->zero, in, o1, s->V + 1, 8);
-    v = blend(blend(r00, r01, fy, s), blend(r10, r11, fy, s), fx, s);
-    cost = _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
-    keep_min(cost, _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin,
-             vidx, any);
+    const __mmask8 m = tail(u, s->hi);
+    keep_min(cost_bilinear(s, _mm512_maskz_loadu_pd(m, s->tau + u), m),
+             _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin, vidx, any);
 }
 
 /* Exact pruning of whole chunks: for the chunks c0..c0+7 (of nch, chunk c
@@ -241,9 +264,8 @@ TGT static __mmask8 survivors(const kern_grid *K, const scan *s, int32_t lo,
     return (__mmask8)(valid & ~_mm512_mask_cmp_pd_mask(ok, LB, _mm512_set1_pd(best), _CMP_GT_OQ));
 }
 
-/* The broadcasts of one node's scan. */
-TGT INL void scan_init(const kern_grid *K, const double *V,
-                       const kern_node *nd, int32_t hi, scan *s)
+/* The grid's broadcasts. */
+TGT INL void scan_grid(const kern_grid *K, const double *V, scan *s)
 {
     const int nearest = K->interp == JDT_INTERP_NEAREST;
     s->c.thmin = _mm512_set1_pd(K->thmin);
@@ -252,13 +274,6 @@ TGT INL void scan_init(const kern_grid *K, const double *V,
     s->c.wmax = _mm512_set1_pd(K->wmax);
     s->c.dt = _mm512_set1_pd(K->dt);
     s->c.h2 = _mm512_set1_pd(K->half_dt2);
-    s->c.thw = _mm512_set1_pd(nd->th + nd->w * K->dt);
-    s->c.w = _mm512_set1_pd(nd->w);
-    s->c.a0 = _mm512_set1_pd(nd->a0);
-    s->c.ia1 = _mm512_set1_pd(nd->inv_a1);
-    s->c.q0 = _mm512_set1_pd(nd->q[0]);
-    s->c.q1 = _mm512_set1_pd(nd->q[1]);
-    s->c.q2 = _mm512_set1_pd(nd->q[2]);
     s->ihth = _mm512_set1_pd(K->ihth);
     s->ihw = _mm512_set1_pd(K->ihw);
     s->inf = _mm512_set1_pd(INFINITY);
@@ -269,8 +284,26 @@ TGT INL void scan_init(const kern_grid *K, const double *V,
     s->nw = _mm256_set1_epi32(K->nw);
     s->ilim = _mm256_set1_epi32(K->nth - (nearest ? 1 : 2));
     s->jlim = _mm256_set1_epi32(K->nw - (nearest ? 1 : 2));
+    s->nwd = _mm512_set1_pd((double)K->nw);
+    s->ilimd = _mm512_set1_pd((double)(K->nth - (nearest ? 1 : 2)));
+    s->jlimd = _mm512_set1_pd((double)(K->nw - (nearest ? 1 : 2)));
+    s->nwq = _mm512_set1_epi64(K->nw);
     s->tau = K->tau;
     s->V = V;
+}
+
+/* The broadcasts of one node's scan. */
+TGT INL void scan_init(const kern_grid *K, const double *V,
+                       const kern_node *nd, int32_t hi, scan *s)
+{
+    scan_grid(K, V, s);
+    s->c.thw = _mm512_set1_pd(nd->th + nd->w * K->dt);
+    s->c.w = _mm512_set1_pd(nd->w);
+    s->c.a0 = _mm512_set1_pd(nd->a0);
+    s->c.ia1 = _mm512_set1_pd(nd->inv_a1);
+    s->c.q0 = _mm512_set1_pd(nd->q[0]);
+    s->c.q1 = _mm512_set1_pd(nd->q[1]);
+    s->c.q2 = _mm512_set1_pd(nd->q[2]);
     s->hi = hi;
 }
 
@@ -375,6 +408,234 @@ TGT void kern_scan_batch_avx512(const kern_grid *K, const double *V,
         arg[t] = scan_finish(K, &s, lo[t], mask[t],
                              _mm512_loadu_pd(work + 16 * (size_t)t),
                              _mm512_loadu_pd(work + 16 * (size_t)t + 8), &best[t]);
+    }
+}
+/* ---- kern_rows: a lane a node ---- */
+
+TGT INL __m512d cost_at(const kern_grid *K, const scan *s, __m512d t, __mmask8 m)
+{
+    return K->interp == JDT_INTERP_NEAREST ? cost_nearest(s, t, m)
+                                           : cost_bilinear(s, t, m);
+}
+
+/* The position of control t's successor, clamped into the box, as
+ * lookup indices (i, j); alpha comes back. */
+TGT INL __m512d succ_index(const scan *s, __m512d t, int nearest, __m256i *i,
+                           __m256i *j)
+{
+    const bcast *c = &s->c;
+    __m512d x, y, pos;
+    const __m512d alpha = step(t, c, &x, &y);
+    x = _mm512_max_pd(_mm512_min_pd(x, c->thmax), c->thmin);
+    y = _mm512_max_pd(_mm512_min_pd(y, c->wmax), c->wmin);
+    *i = axis_index(x, c->thmin, s->ihth, s->ilim, nearest, s, &pos);
+    *j = axis_index(y, c->wmin, s->ihw, s->jlim, nearest, s, &pos);
+    return alpha;
+}
+
+/* A lower bound of V_{k+1} over every node read by the successors of the
+ * controls between two controls whose successors index (ia, ja) and
+ * (ib, jb) (every step is monotone in the control): one or two windows
+ * of the band tables, or the stage minimum when the reads span more rows
+ * than a band or more than 2 KERN_BAND_COLS columns. */
+TGT INL __m512d band_low(const kern_grid *K, const scan *s, __mmask8 valid,
+                         int nearest, __m256i ia, __m256i ja, __m256i ib,
+                         __m256i jb)
+{
+    const __m256i top = _mm256_set1_epi32(nearest ? 0 : 1);
+    const __m256i i0 = _mm256_min_epi32(ia, ib), j0 = _mm256_min_epi32(ja, jb);
+    /* the last row and column read: the node, or the cell's far side */
+    const __m256i i1 = _mm256_add_epi32(_mm256_max_epi32(ia, ib), top);
+    const __m256i j1 = _mm256_add_epi32(_mm256_max_epi32(ja, jb), top);
+    const __m256i dj = _mm256_sub_epi32(j1, j0);
+    const __m256i row = _mm256_mullo_epi32(i0, s->nw);
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256i rbad = _mm256_cmpgt_epi32(_mm256_sub_epi32(i1, i0),
+                                            _mm256_set1_epi32(KERN_BAND_ROWS(K->interp) - 1));
+    const __m256i wide = _mm256_cmpgt_epi32(dj, _mm256_set1_epi32(2 * KERN_BAND_COLS - 1));
+    const __m256i narrow = _mm256_cmpgt_epi32(_mm256_set1_epi32(2 * KERN_BAND_NARROW), dj);
+    const __mmask8 ok = (__mmask8)(valid & ~_mm256_movemask_ps(_mm256_castsi256_ps(
+                                                _mm256_or_si256(rbad, wide))));
+    const __mmask8 nar = (__mmask8)(ok & _mm256_movemask_ps(_mm256_castsi256_ps(narrow)));
+    const __mmask8 mid = (__mmask8)(ok & ~nar);
+    const __m512d vmin = _mm512_set1_pd(K->Vmin);
+    __m512d b1, b2;
+    b1 = _mm512_mask_i32gather_pd(vmin, mid, _mm256_add_epi32(row, j0), K->B, 8);
+    b2 = _mm512_mask_i32gather_pd(
+        vmin, mid,
+        _mm256_add_epi32(row, _mm256_max_epi32(_mm256_sub_epi32(j1, _mm256_set1_epi32(KERN_BAND_COLS - 1)), zero)),
+        K->B, 8);
+    b1 = _mm512_mask_i32gather_pd(b1, nar, _mm256_add_epi32(row, j0), K->Bn, 8);
+    b2 = _mm512_mask_i32gather_pd(
+        b2, nar,
+        _mm256_add_epi32(row, _mm256_max_epi32(_mm256_sub_epi32(j1, _mm256_set1_epi32(KERN_BAND_NARROW - 1)), zero)),
+        K->Bn, 8);
+    return _mm512_min_pd(b1, b2);
+}
+
+/* The lower end (side < 0) or upper end (side > 0) of the controls whose
+ * alpha lies within half of av: u = (alpha - A0) inv_A1, floor / ceil and
+ * a control of pad for the rounding of this and of the reciprocals. */
+TGT INL __m512d alpha_end(const scan *s, const kern_rows *R, __m512d av,
+                          __m512d half, int side)
+{
+    const __m512d A0 = _mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd(s->tau[0]), s->c.a0), s->c.ia1);
+    const __m512d iA1 = _mm512_set1_pd(R->inv_A1);
+    const __m512d x0 = _mm512_mul_pd(_mm512_sub_pd(_mm512_sub_pd(av, half), A0), iA1);
+    const __m512d x1 = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(av, half), A0), iA1);
+    if (side < 0)
+        return _mm512_sub_pd(_mm512_roundscale_pd(_mm512_min_pd(x0, x1),
+                                                  _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC),
+                             s->one);
+    return _mm512_add_pd(_mm512_roundscale_pd(_mm512_max_pd(x0, x1),
+                                              _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC),
+                         s->one);
+}
+
+/* The half-width in alpha around P's vertex av of the controls that can
+ * still beat b0 when V >= Vlow on their successors: dt P + Vlow <= b0,
+ * with node_fast's margins; 0 where Vlow is +inf. */
+TGT INL __m512d half_width(const scan *s, __m512d av, __m512d Pv, __m512d A,
+                           __m512d b0, __m512d Vlow)
+{
+    const bcast *c = &s->c;
+    const __m512d eps = _mm512_set1_pd(1e-12);
+    const __m512d Vsafe = _mm512_sub_pd(Vlow, _mm512_mul_pd(eps, _mm512_abs_pd(Vlow)));
+    const __m512d Pmax = _mm512_add_pd(
+        _mm512_div_pd(_mm512_sub_pd(b0, Vsafe), c->dt),
+        _mm512_mul_pd(eps, _mm512_add_pd(
+                               _mm512_div_pd(_mm512_add_pd(_mm512_abs_pd(b0), _mm512_abs_pd(Vsafe)), c->dt),
+                               _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(c->q0),
+                                                           _mm512_mul_pd(_mm512_abs_pd(c->q1), A)),
+                                             _mm512_mul_pd(c->q2, _mm512_mul_pd(A, A))))));
+    const __m512d d = _mm512_div_pd(_mm512_sub_pd(Pmax, Pv), c->q2);
+    /* max(0, NaN) is NaN, which keeps that side's end at lo or hi */
+    const __m512d half = _mm512_sqrt_pd(_mm512_max_pd(s->zero, d));
+    (void)av;
+    /* every successor on that side reads +inf: none of its costs is finite */
+    return _mm512_mask_mov_pd(half, _mm512_cmp_pd_mask(Vlow, s->inf, _CMP_EQ_OQ), s->zero);
+}
+
+/* Per lane, the controls [l2, h2] (as doubles) of [lo, hi] that can still
+ * beat b0, the cost at control u0.  P is convex with its vertex at av, so
+ * below u0 a control's P is at least P at its own alpha, and so on: on
+ * each side of u0, V_{k+1} over the successors of that side's controls
+ * is >= a band minimum (band_low), and dt P(u) + Vlow <= b0 holds only
+ * within an alpha interval around av (the quadratic formula).  Lanes
+ * whose every successor reads +inf come back empty (l2 > h2); lanes
+ * without a finite b0 keep [lo, hi]. */
+TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
+                        __mmask8 valid, __m512d lod, __m512d hid, __m512d av,
+                        __m512d u0, __m512d b0, __m512d *l2, __m512d *h2)
+{
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
+    __m512d af, am, al, A, Pv, VL, VR, lo2, hi2;
+    __m256i i_f, j_f, i_m, j_m, i_l, j_l;
+    af = succ_index(s, _mm512_mask_i32gather_pd(s->zero, valid, _mm512_cvttpd_epi32(lod), s->tau, 8),
+                    nearest, &i_f, &j_f);
+    am = succ_index(s, _mm512_mask_i32gather_pd(s->zero, valid, _mm512_cvttpd_epi32(u0), s->tau, 8),
+                    nearest, &i_m, &j_m);
+    al = succ_index(s, _mm512_mask_i32gather_pd(s->zero, valid, _mm512_cvttpd_epi32(hid), s->tau, 8),
+                    nearest, &i_l, &j_l);
+    (void)am;
+    VL = band_low(K, s, valid, nearest, i_f, j_f, i_m, j_m);
+    VR = band_low(K, s, valid, nearest, i_m, j_m, i_l, j_l);
+    A = _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av));
+    Pv = crit(av, &s->c);
+    /* NaN (an operand of min/max's first place) gives the second */
+    lo2 = _mm512_max_pd(alpha_end(s, R, av, half_width(s, av, Pv, A, b0, VL), -1), lod);
+    hi2 = _mm512_min_pd(alpha_end(s, R, av, half_width(s, av, Pv, A, b0, VR), 1), hid);
+    lo2 = _mm512_min_pd(lo2, u0);
+    hi2 = _mm512_max_pd(hi2, u0);
+    {
+        /* no finite cost found: no bound */
+        const __mmask8 nob = _mm512_cmp_pd_mask(b0, s->inf, _CMP_EQ_OQ);
+        /* every successor reads +inf: so is every cost */
+        const __mmask8 dead = _mm512_cmp_pd_mask(VL, s->inf, _CMP_EQ_OQ) &
+                              _mm512_cmp_pd_mask(VR, s->inf, _CMP_EQ_OQ);
+        lo2 = _mm512_mask_mov_pd(lo2, nob, lod);
+        hi2 = _mm512_mask_mov_pd(hi2, nob, hid);
+        lo2 = _mm512_mask_mov_pd(lo2, dead, s->one);
+        hi2 = _mm512_mask_mov_pd(hi2, dead, s->zero);
+    }
+    *l2 = lo2;
+    *h2 = hi2;
+}
+
+/* Controls klo..khi in increasing order for the lanes in live: the strict
+ * < keeps the first of equal costs. */
+TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
+                       int nearest, __m512d *vmin, __m512d *vidx)
+{
+    __m512d lmin = *vmin, lidx = *vidx, kd = _mm512_set1_pd((double)klo);
+    int32_t k;
+    for (k = klo; k <= khi; k++) {
+        const __m512d t = _mm512_set1_pd(s->tau[k]);
+        const __m512d cost = nearest ? cost_nearest(s, t, live) : cost_bilinear(s, t, live);
+        const __mmask8 lt = _mm512_cmp_pd_mask(cost, lmin, _CMP_LT_OQ);
+        lmin = _mm512_mask_mov_pd(lmin, lt, cost);
+        lidx = _mm512_mask_mov_pd(lidx, lt, kd);
+        kd = _mm512_add_pd(kd, s->one);
+    }
+    *vmin = lmin;
+    *vidx = lidx;
+}
+
+TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *R,
+                          double *best, int32_t *arg)
+{
+    scan s;
+    int32_t t0;
+    const __m512d th = _mm512_set1_pd(R->th);
+    scan_grid(K, V, &s);
+    s.c.ia1 = _mm512_set1_pd(R->inv_a1);
+    s.c.q2 = _mm512_set1_pd(R->q2);
+    for (t0 = 0; t0 < R->n; t0 += 8) {
+        const __mmask8 valid = tail(t0, R->n - 1);
+        const __m512d lod = _mm512_cvtepi32_pd(
+            _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
+        const __m512d hid = _mm512_cvtepi32_pd(
+            _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->hi + t0)));
+        __m512d av, u0, b0, l2, h2, vmin = s.inf, vidx = _mm512_set1_pd(-1.0);
+        __mmask8 live;
+        int32_t klo, khi;
+        s.c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
+        s.c.thw = _mm512_add_pd(th, _mm512_mul_pd(s.c.w, s.c.dt));
+        s.c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
+        s.c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
+        s.c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
+        if (K->B) {
+            /* the control nearest P's vertex, clamped into [lo, hi] */
+            av = _mm512_div_pd(_mm512_sub_pd(s.zero, s.c.q1),
+                               _mm512_mul_pd(_mm512_set1_pd(2.0), s.c.q2));
+            u0 = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_div_pd(av, s.c.ia1), s.c.a0),
+                                             _mm512_set1_pd(K->tau[0])),
+                               _mm512_set1_pd(K->ihu));
+            u0 = _mm512_roundscale_pd(u0, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+            u0 = _mm512_max_pd(_mm512_min_pd(u0, hid), lod);
+            b0 = cost_at(K, &s, _mm512_mask_i32gather_pd(s.zero, valid, _mm512_cvttpd_epi32(u0),
+                                                         s.tau, 8),
+                         valid);
+            rows_bound(K, &s, R, valid, lod, hid, av, u0, b0, &l2, &h2);
+        } else {
+            l2 = lod;
+            h2 = hid;
+        }
+        live = (__mmask8)(valid & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
+        if (live) {
+            /* every live lane scans the union of the lanes' intervals:
+             * the controls past its own cost more than b0, so they change
+             * neither its minimum nor which index reaches it */
+            klo = (int32_t)_mm512_mask_reduce_min_pd(live, l2);
+            khi = (int32_t)_mm512_mask_reduce_max_pd(live, h2);
+            if (K->interp == JDT_INTERP_NEAREST)
+                rows_loop(&s, live, klo, khi, 1, &vmin, &vidx);
+            else
+                rows_loop(&s, live, klo, khi, 0, &vmin, &vidx);
+        }
+        _mm512_mask_storeu_pd(best + t0, valid, vmin);
+        _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,
+                                 _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));
     }
 }
 #else

@@ -28,11 +28,12 @@ if get_option('simd').allowed() and host_machine.cpu_family() == 'x86_64'
     ''', name: 'target_clones (runtime SIMD dispatch)')
   have_avx512 = cc.compiles('''
     #include <immintrin.h>
-    __attribute__((target("avx512f,avx2")))
-    double f(const double *v, __m256i o) {
-      return _mm512_reduce_min_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, o, v, 8));
+    __attribute__((target("avx512f,avx512dq,avx2")))
+    double f(const double *v, __m512d x) {
+      return _mm512_reduce_min_pd(_mm512_mask_i64gather_pd(_mm512_setzero_pd(), 0xff,
+                                                           _mm512_cvttpd_epi64(x), v, 8));
     }
-    int g(void) { __builtin_cpu_init(); return __builtin_cpu_supports("avx512f"); }
+    int g(void) { __builtin_cpu_init(); return __builtin_cpu_supports("avx512dq"); }
     ''', name: 'AVX-512 intrinsics with the target attribute')
   if have_avx512
     jdt_c_args += '-DJDT_HAVE_AVX512_KERNEL'

@@ -427,10 +427,13 @@ END_TEST
 /* The pruned solver writes the same bytes as the reference loop over every
  * control, on random grids where controls hit the bounds, successors leave
  * the box and part of the box is infeasible. */
-/* Fast-path variants: 0 the defaults, 1 the portable kernel, 2 the best
- * kernel with its chunk pruning the other way round for this lookup. */
-static const char *const kernel_names[] = {"best", "portable",
-                                           "best, pruning switched"};
+/* Fast-path variants: 0 the defaults (on AVX-512, a lane a node with the
+ * band bound), 1 the portable kernel, 2 a lane a node without the bound,
+ * 3 the node-by-node AVX-512 kernel (chunks) with its default pruning,
+ * 4 the same with its pruning the other way round for this lookup. */
+#define NKERNELS 5
+static const char *const kernel_names[NKERNELS] = {
+    "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched"};
 static void set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
@@ -438,6 +441,10 @@ static void set_kernel(int kern, int interp)
     if (kern == 1)
         setenv("JDT_KERNEL", "portable", 1);
     if (kern == 2)
+        setenv("JDT_PRUNE", "0", 1);
+    if (kern >= 3)
+        setenv("JDT_KERNEL", "nodes", 1);
+    if (kern == 4)
         setenv("JDT_PRUNE", interp == JDT_INTERP_NEAREST ? "1" : "0", 1);
 }
 
@@ -485,11 +492,9 @@ static void fast_vs_reference(int interp, int n)
         jdt_solve_options_init(&o);
         o.method = JDT_SOLVE_REFERENCE;
         rb = jdt_solve(&p, pb, &o, NULL, &e);
-        /* the fast path with the CPU's best kernel, with the portable one,
-         * and with the best one's chunk pruning switched the other way (on
-         * for nearest, off for bilinear): all must write the reference's
-         * bytes */
-        for (kern = 0; kern < 3; kern++) {
+        /* the fast path with each variant of set_kernel: all must write
+         * the reference's bytes */
+        for (kern = 0; kern < NKERNELS; kern++) {
             set_kernel(kern, interp);
             o.method = JDT_SOLVE_FAST;
             ra = jdt_solve(&p, pa, &o, NULL, &e);
@@ -544,7 +549,7 @@ START_TEST(fast_equals_reference_paper_rows)
         jdt_solve_options_init(&o);
         o.method = JDT_SOLVE_REFERENCE;
         ck_assert_int_eq(jdt_solve(&p, pb, &o, NULL, NULL), JDT_OK);
-        for (kern = 0; kern < 3; kern++) {
+        for (kern = 0; kern < NKERNELS; kern++) {
             set_kernel(kern, interp);
             o.method = JDT_SOLVE_FAST;
             ck_assert_int_eq(jdt_solve(&p, pa, &o, NULL, NULL), JDT_OK);

@@ -309,6 +309,303 @@ START_TEST(window_rows_match_definition)
 }
 END_TEST
 
+/* B[i nw + j] = min V over rows [i, i + rows) and columns [j, j + cols),
+ * both cut at the grid's edge. */
+static void band_min(const double *V, int32_t nth, int32_t nw, int rows,
+                     int cols, double *B)
+{
+    int32_t i, j, a, b;
+    for (i = 0; i < nth; i++)
+        for (j = 0; j < nw; j++) {
+            double m = INFINITY;
+            for (a = i; a < i + rows && a < nth; a++)
+                for (b = j; b < j + cols && b < nw; b++)
+                    if (V[a * nw + b] < m)
+                        m = V[a * nw + b];
+            B[i * nw + j] = m;
+        }
+}
+
+/* kern_rows_scan (a lane a node, with and without the band bound, on
+ * every ISA this CPU runs) against the rule, node by node.  Half the rounds
+ * are binary-exact (dt, tau, a0, alpha on binary grids: dt P and V are
+ * small exact sums, so controls the bound may drop often tie the best
+ * exactly, and a lower index must win), a third of those with P flat to
+ * rounding; the others have real-valued grids with +inf in V and
+ * successors leaving the box.  V is high but for sparse low nodes, so a
+ * band lookup that misses a row or column is often caught.  Rows have 1 to 19 nodes (masked tails)
+ * and each node its own random interval, widened to hold every in-box
+ * control (the contract dp.c's node_interval keeps). */
+START_TEST(rows_match_rule)
+{
+    enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
+    static double V[NTH * NW], B[NTH * NW], Bn[NTH * NW], tau[NU], out[NU];
+    int round, checked = 0, ties = 0, pruned = 0;
+    for (round = 0; round < 6000; round++) {
+        const int exact = round % 2 == 0;
+        kern_grid K;
+        kern_rows R;
+        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX];
+        int32_t lo[NMAX], hi[NMAX], arg[NMAX], n, t, u;
+        int isa, band;
+        double hu;
+        memset(&K, 0, sizeof K);
+        K.interp = (round / 2) % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        K.thmin = -1.0;
+        K.thmax = 1.0;
+        K.nth = NTH;
+        K.nw = NW;
+        K.nu = NU;
+        if (exact) {
+            /* mostly high with sparse low cells: a bound that misses one
+             * node is often too high */
+            for (u = 0; u < NTH * NW; u++)
+                V[u] = urand(0, 1) < 0.06 ? (double)(int)urand(0, 2)
+                                           : 8.0 + (double)(int)urand(0, 3);
+            /* wide enough a box that successors span up to the whole
+             * axis: every width of the band lookups is reached */
+            K.thmin = -8.0;
+            K.thmax = 8.0;
+            K.wmin = -16.0;
+            K.wmax = 16.0;
+            K.ihth = 0.5;
+            K.ihw = 1.0;
+            K.dt = 0.0625 * (double)(1 << (int)urand(0, 4));
+            hu = 0.25;
+        } else {
+            const int levels = 1 + (int)urand(0, 4);
+            for (u = 0; u < NTH * NW; u++)
+                V[u] = urand(0, 1) < 0.1 ? INFINITY
+                       : urand(0, 1) < 0.06 ? urand(0, 0.5)
+                                             : 2.0 + (double)(int)urand(0, levels) + urand(0, 0.01);
+            K.wmin = -2.0;
+            K.wmax = 2.0;
+            K.ihth = 1.0 / ((K.thmax - K.thmin) / (NTH - 1));
+            K.ihw = 1.0 / ((K.wmax - K.wmin) / (NW - 1));
+            K.dt = exp(urand(log(0.001), log(0.2)));
+            hu = 20.0 / (NU - 1);
+        }
+        K.half_dt2 = 0.5 * K.dt * K.dt;
+        K.idt = 1.0 / K.dt;
+        K.ihalf_dt2 = 1.0 / K.half_dt2;
+        for (u = 0; u < NU; u++)
+            tau[u] = -10.0 + (double)u * hu;
+        K.tau = tau;
+        K.ihu = 1.0 / hu;
+        band_min(V, NTH, NW, KERN_BAND_ROWS(K.interp), KERN_BAND_COLS, B);
+        band_min(V, NTH, NW, KERN_BAND_ROWS(K.interp), KERN_BAND_NARROW, Bn);
+        K.Vmin = INFINITY;
+        for (u = 0; u < NTH * NW; u++)
+            K.Vmin = V[u] < K.Vmin ? V[u] : K.Vmin;
+        n = 1 + (int32_t)urand(0, NMAX);
+        if (exact) {
+            R.th = 0.25 * (double)(int)urand(-24, 25);
+            R.inv_a1 = (urand(0, 1) < 0.5 ? 1.0 : -1.0) * (urand(0, 1) < 0.5 ? 1.0 : 2.0);
+            R.q2 = round % 3 == 2 ? 1e-40 : urand(0, 1) < 0.5 ? 16.0 : 32.0;
+        } else {
+            R.th = urand(-1.0, 1.0);
+            R.inv_a1 = 1.0 / (urand(0, 1) < 0.5 ? urand(0.05, 1) : -urand(0.05, 1));
+            R.q2 = urand(0.01, 2);
+        }
+        R.inv_A1 = 1.0 / (hu * R.inv_a1);
+        for (t = 0; t < n; t++) {
+            if (exact) {
+                w[t] = (double)(int)urand(-14, 15);
+                a0[t] = -10.0 + 0.25 * (double)(int)urand(0, NU);
+                q0[t] = round % 3 == 2 ? (double)(int)urand(0, 3) : 0.0;
+                q1[t] = 0.0;
+                lo[t] = (int32_t)urand(0, 20);
+                hi[t] = NU - 1 - (int32_t)urand(0, 20);
+            } else {
+                w[t] = urand(-2.0, 2.0);
+                a0[t] = urand(-3, 3);
+                q0[t] = urand(0, 5);
+                q1[t] = urand(0, 1) < 0.3 ? 0.0 : urand(-2, 2);
+                lo[t] = (int32_t)urand(0, NU);
+                hi[t] = lo[t] + (int32_t)urand(0, NU - lo[t]);
+                if (hi[t] > NU - 1)
+                    hi[t] = NU - 1;
+            }
+        }
+        for (t = 0; t < n; t++) {
+            /* kern_rows' contract (dp.c node_interval): [lo, hi] holds every
+             * control whose successor is in the box */
+            for (u = 0; u < NU; u++) {
+                const double alpha = (tau[u] - a0[t]) * R.inv_a1;
+                const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
+                const double ww = w[t] + alpha * K.dt;
+                if (th >= K.thmin && th <= K.thmax && ww >= K.wmin && ww <= K.wmax) {
+                    lo[t] = u < lo[t] ? u : lo[t];
+                    hi[t] = u > hi[t] ? u : hi[t];
+                }
+            }
+        }
+        R.w = w;
+        R.a0 = a0;
+        R.q0 = q0;
+        R.q1 = q1;
+        R.lo = lo;
+        R.hi = hi;
+        R.n = n;
+        for (isa = 0; isa < 2; isa++) {
+            if (isa == 1 && kern_isa() != KERN_ISA_AVX512)
+                break;
+            K.isa = isa ? KERN_ISA_AVX512 : KERN_ISA_PORTABLE;
+            for (band = 0; band < 2; band++) {
+                K.B = band ? B : NULL;
+                K.Bn = band ? Bn : NULL;
+                kern_rows_scan(&K, V, &R, best, arg, out);
+                for (t = 0; t < n; t++) {
+                    kern_node nd;
+                    double bb;
+                    int32_t b;
+                    nd.th = R.th;
+                    nd.w = w[t];
+                    nd.a0 = a0[t];
+                    nd.inv_a1 = R.inv_a1;
+                    nd.q[0] = q0[t];
+                    nd.q[1] = q1[t];
+                    nd.q[2] = R.q2;
+                    b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
+                    ck_assert_msg(arg[t] == b && memcmp(&best[t], &bb, sizeof bb) == 0,
+                                  "round %d isa %d band %d node %d of %d: index %d "
+                                  "cost %.17g, rule %d %.17g",
+                                  round, K.isa, band, t, n, arg[t], best[t], b, bb);
+                    checked++;
+                    if (isa == 1 && band == 1 && b >= 0) {
+                        double bu;
+                        for (u = b + 1; u <= hi[t]; u++)
+                            if (oracle(&K, V, &nd, u, u, &bu) >= 0 && bu == bb) {
+                                ties++;
+                                break;
+                            }
+                        pruned++;
+                    }
+                }
+            }
+        }
+    }
+    fprintf(stderr, "kernel: %d row nodes checked, %d with the band bound on "
+                    "AVX-512, %d of them with a tied minimum\n",
+            checked, pruned, ties);
+    ck_assert_int_gt(checked, 20000);
+    if (kern_isa() == KERN_ISA_AVX512)
+        ck_assert_int_gt(ties, 1000);
+}
+END_TEST
+
+/* dp.c's band tables (kern_band, row by row) equal the definition. */
+START_TEST(band_rows_match_definition)
+{
+    enum { MAXN = 40 };
+    static double V[MAXN * MAXN], B[MAXN * MAXN], row[MAXN],
+        tmp[MAXN + KERN_BAND_COLS];
+    int round;
+    for (round = 0; round < 2000; round++) {
+        const int32_t nth = 1 + (int32_t)urand(0, MAXN - 1);
+        const int32_t nw = 1 + (int32_t)urand(0, MAXN - 1);
+        const int32_t rows = round % 2 ? 3 : 2;
+        const int32_t cols = round % 4 < 2 ? KERN_BAND_COLS : KERN_BAND_NARROW;
+        int32_t i, j;
+        for (i = 0; i < nth * nw; i++)
+            V[i] = urand(0, 1) < 0.2 ? INFINITY : urand(-5, 5);
+        band_min(V, nth, nw, rows, cols, B);
+        for (i = 0; i < nth; i++) {
+            kern_band(V, nth, nw, rows, cols, i, row, tmp);
+            for (j = 0; j < nw; j++)
+                ck_assert_msg(memcmp(&row[j], &B[i * nw + j], sizeof row[j]) == 0,
+                              "round %d (%d x %d, %d x %d) at (%d, %d): %.17g, "
+                              "definition %.17g",
+                              round, nth, nw, rows, cols, i, j, row[j], B[i * nw + j]);
+        }
+    }
+}
+END_TEST
+
+/* kern_intervals: every control whose successor the rule puts in the box
+ * lies in [lo, hi] (kind 1), there is none when kind is 0, and rows or
+ * nodes with non-finite terms or P not strictly convex get kind 2. */
+START_TEST(intervals_hold_every_inbox_control)
+{
+    enum { NU = 61, NMAX = 23 };
+    static double tau[NU];
+    int round, inside = 0, empty = 0, degenerate = 0;
+    for (round = 0; round < 20000; round++) {
+        kern_grid K;
+        kern_rows R;
+        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], hu;
+        int32_t lo[NMAX], hi[NMAX], kind[NMAX], n, t, u;
+        int bad_row;
+        memset(&K, 0, sizeof K);
+        K.thmin = -1.0;
+        K.thmax = 1.0;
+        K.wmin = -2.0;
+        K.wmax = 2.0;
+        K.dt = exp(urand(log(0.001), log(0.3)));
+        K.half_dt2 = 0.5 * K.dt * K.dt;
+        K.idt = 1.0 / K.dt;
+        K.ihalf_dt2 = 1.0 / K.half_dt2;
+        K.nu = NU;
+        hu = exp(urand(log(0.01), log(2.0)));
+        for (u = 0; u < NU; u++)
+            tau[u] = -30.0 * hu + (double)u * hu;
+        K.tau = tau;
+        n = 1 + (int32_t)urand(0, NMAX);
+        R.th = urand(-1.2, 1.2);
+        R.inv_a1 = 1.0 / (urand(0, 1) < 0.5 ? urand(0.05, 3) : -urand(0.05, 3));
+        R.q2 = urand(0.01, 2);
+        bad_row = urand(0, 1) < 0.05;
+        if (bad_row)
+            R.q2 = urand(0, 1) < 0.5 ? 0.0 : -1.0;
+        R.inv_A1 = 1.0 / (hu * R.inv_a1);
+        for (t = 0; t < n; t++) {
+            w[t] = urand(-2.5, 2.5);
+            a0[t] = urand(-40, 40) * hu;
+            q0[t] = urand(0, 5);
+            q1[t] = urand(0, 1) < 0.03 ? INFINITY : urand(-2, 2);
+        }
+        R.w = w;
+        R.q0 = q0;
+        R.q1 = q1;
+        R.n = n;
+        kern_intervals(&K, &R, a0, n, lo, hi, kind);
+        for (t = 0; t < n; t++) {
+            const int bad = bad_row || !isfinite(q1[t]);
+            if (bad) {
+                ck_assert_msg(kind[t] == 2, "round %d node %d: kind %d for a degenerate node",
+                              round, t, kind[t]);
+                degenerate++;
+                continue;
+            }
+            ck_assert_msg(kind[t] == 0 || kind[t] == 1, "round %d node %d: kind %d",
+                          round, t, kind[t]);
+            if (kind[t] == 1)
+                ck_assert(0 <= lo[t] && lo[t] <= hi[t] && hi[t] <= NU - 1);
+            for (u = 0; u < NU; u++) {
+                /* the rule's box test (oracle) */
+                const double alpha = (tau[u] - a0[t]) * R.inv_a1;
+                const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
+                const double ww = w[t] + alpha * K.dt;
+                if (th >= K.thmin && th <= K.thmax && ww >= K.wmin && ww <= K.wmax)
+                    ck_assert_msg(kind[t] == 1 && lo[t] <= u && u <= hi[t],
+                                  "round %d node %d: in-box control %d outside "
+                                  "kind %d [%d, %d]",
+                                  round, t, u, kind[t], lo[t], hi[t]);
+            }
+            if (kind[t] == 1)
+                inside++;
+            else
+                empty++;
+        }
+    }
+    fprintf(stderr, "kernel: intervals of %d nodes, %d empty, %d degenerate\n",
+            inside, empty, degenerate);
+    ck_assert_int_gt(inside, 10000);
+    ck_assert_int_gt(empty, 1000);
+    ck_assert_int_gt(degenerate, 1000);
+}
+END_TEST
+
 /* crc32c (SSE4.2 where the CPU has it) equals the portable code on random
  * buffers, lengths and alignments, and gives the standard check value. */
 START_TEST(crc32c_same_everywhere)
@@ -337,6 +634,9 @@ int main(void)
     tcase_add_test(tc, scan_matches_rule);
     tcase_add_test(tc, prune_keeps_exact_ties);
     tcase_add_test(tc, window_rows_match_definition);
+    tcase_add_test(tc, rows_match_rule);
+    tcase_add_test(tc, band_rows_match_definition);
+    tcase_add_test(tc, intervals_hold_every_inbox_control);
     tcase_add_test(tc, crc32c_same_everywhere);
     suite_add_tcase(s, tc);
     return test_run(s);
