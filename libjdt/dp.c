@@ -54,8 +54,10 @@ typedef struct dp_ctx {
     double idt, ihalf_dt2;          /* reciprocals, for node_fast's interval */
     int32_t nth, nw, nu;
     int fast;                       /* node_fast for stages k < N-2 */
-    int prune;                      /* the AVX-512 kernel prunes chunks */
-    int rows;                       /* kern_rows_scan: a lane a node */
+    int prune;                      /* the AVX-512 chunk kernel prunes
+                                       chunks (JDT_KERNEL=nodes) */
+    int rows;                       /* kern_rows_scan: a lane a node (the
+                                       AVX-512 default) */
     int band;                       /* ... with the band-minimum bound */
     double *bandtmp;                /* kern_band's rows, nw + 16 a thread */
     int bound;                      /* node_fast prunes with the block-min
@@ -65,7 +67,8 @@ typedef struct dp_ctx {
     const unsigned char *term_feas; /* stage N-1 feasibility per theta node */
     double *bmin;                   /* block minima of V_{k+1} */
     double *win;                    /* window minima of V_{k+1} (kg.W), for
-                                       the AVX-512 kernel's pruning */
+                                       the chunk pruning; or the two band
+                                       tables (kg.B, kg.Bn), 2 nodes long */
     double vmin;                    /* minimum of V_{k+1} */
     int32_t nbth, nbw;
     kern_grid kg;                   /* the grid for kernel.c */
@@ -536,7 +539,7 @@ static void build_window_min(dp_ctx *c, const double *V, int threads)
  * minimum. */
 static void build_band(dp_ctx *c, const double *V, int threads)
 {
-    const int32_t rows = KERN_BAND_ROWS(c->p->interp);
+    const int32_t rows = c->kg.brows;
     const size_t nodes = (size_t)c->nth * (size_t)c->nw;
     double m = INFINITY;
     int32_t i;
@@ -667,16 +670,19 @@ int jdt_solve(const jdt_problem *p, const char *path,
             c.kg.isa = KERN_ISA_PORTABLE;
     }
     c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
-    /* with the bilinear lookup the AVX-512 kernel prunes chunks of eight
-     * controls with window minima; with the nearest node its four times
-     * cheaper chunks cost less than the bound (measured: README "Speed").
-     * JDT_PRUNE=0 turns it off, JDT_PRUNE=1 on for both (benchmark, tests) */
+    /* With AVX-512 the default is kern_rows_scan (a lane a node) with its
+     * band bound; JDT_PRUNE=0 drops the bound.  JDT_KERNEL=nodes takes the
+     * node-by-node chunk kernel instead (the previous default, kept for
+     * tests and the benchmark), whose chunk pruning is on for bilinear and
+     * off for nearest (its chunks cost less than the bound there; README
+     * "Speed"); JDT_PRUNE=0/1 switches it.  Read once, before any thread
+     * starts. */
     {
         const char *e = getenv("JDT_PRUNE");
+        const char *k = getenv("JDT_KERNEL");
         const int want = e && strcmp(e, "1") == 0 ? 1
                          : e && strcmp(e, "0") == 0 ? 0
                                                     : p->interp == JDT_INTERP_BILINEAR;
-        const char *k = getenv("JDT_KERNEL");
         c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                  !(k && strcmp(k, "nodes") == 0);
         c.band = c.rows && !(e && strcmp(e, "0") == 0);
@@ -781,6 +787,17 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.kg.idt = c.idt;
         c.kg.ihalf_dt2 = c.ihalf_dt2;
         c.kg.nu = c.nu;
+        {
+            /* a band's rows: those the successors of about twelve dtheta3
+             * columns of controls cross (theta' moves dt / 2 for each unit
+             * of w'), plus the lookup's own; JDT_BAND_ROWS=N sets it */
+            const char *e = getenv("JDT_BAND_ROWS");
+            const double cross = ceil(12.0 * c.hw * (0.5 * c.dt) / c.hth);
+            c.kg.brows = KERN_BAND_ROWS(p->interp) +
+                         (int32_t)(cross < 30.0 ? cross : 30.0);
+            if (e && atoi(e) > 0 && atoi(e) <= 64)
+                c.kg.brows = atoi(e);
+        }
         c.kg.W = NULL;
         c.kg.B = c.kg.Bn = NULL;
         c.kg.Vmin = INFINITY;

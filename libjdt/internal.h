@@ -161,6 +161,7 @@ typedef struct kern_grid {
     const double *B, *Bn; /* Bn: the same over KERN_BAND_NARROW columns */
     double Vmin;
     double idt, ihalf_dt2; /* dp.c's reciprocals, for kern_intervals */
+    int32_t brows;         /* rows of a band of B and Bn */
     int32_t nu;            /* controls */
 } kern_grid;
 

@@ -451,7 +451,7 @@ TGT INL __m512d band_low(const kern_grid *K, const scan *s, __mmask8 valid,
     const __m256i row = _mm256_mullo_epi32(i0, s->nw);
     const __m256i zero = _mm256_setzero_si256();
     const __m256i rbad = _mm256_cmpgt_epi32(_mm256_sub_epi32(i1, i0),
-                                            _mm256_set1_epi32(KERN_BAND_ROWS(K->interp) - 1));
+                                            _mm256_set1_epi32(K->brows - 1));
     const __m256i wide = _mm256_cmpgt_epi32(dj, _mm256_set1_epi32(2 * KERN_BAND_COLS - 1));
     const __m256i narrow = _mm256_cmpgt_epi32(_mm256_set1_epi32(2 * KERN_BAND_NARROW), dj);
     const __mmask8 ok = (__mmask8)(valid & ~_mm256_movemask_ps(_mm256_castsi256_ps(

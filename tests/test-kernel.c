@@ -392,8 +392,9 @@ START_TEST(rows_match_rule)
             tau[u] = -10.0 + (double)u * hu;
         K.tau = tau;
         K.ihu = 1.0 / hu;
-        band_min(V, NTH, NW, KERN_BAND_ROWS(K.interp), KERN_BAND_COLS, B);
-        band_min(V, NTH, NW, KERN_BAND_ROWS(K.interp), KERN_BAND_NARROW, Bn);
+        K.brows = KERN_BAND_ROWS(K.interp);
+        band_min(V, NTH, NW, K.brows, KERN_BAND_COLS, B);
+        band_min(V, NTH, NW, K.brows, KERN_BAND_NARROW, Bn);
         K.Vmin = INFINITY;
         for (u = 0; u < NTH * NW; u++)
             K.Vmin = V[u] < K.Vmin ? V[u] : K.Vmin;

@@ -32,6 +32,11 @@ def rss_kib(pid: int):
     return anon, fil
 
 
+# the fast path's kernel variants, as the environment selects them
+KERNEL_ENV = {"best": {}, "portable": {"JDT_KERNEL": "portable"},
+              "lanes, no bound": {"JDT_PRUNE": "0"}, "chunks": {"JDT_KERNEL": "nodes"}}
+
+
 def run_case(exe: str, args, out: Path, env=None) -> dict:
     t0 = time.perf_counter()
     pid = os.fork()
@@ -205,10 +210,11 @@ def main() -> int:
             for threads in (1, 2):
                 cases.append((interp, crit, "fast", threads, "best"))
         cases.append((interp, "P1", "fast", 2, "portable"))
-        # the AVX-512 kernel's chunk pruning the other way round (default:
-        # on for bilinear, off for nearest); the same kernel elsewhere
-        cases.append((interp, "P1", "fast", 2,
-                      "best, pruning on" if interp == "nearest" else "best, pruning off"))
+        # on AVX-512 CPUs: the lane-a-node kernel without its band bound,
+        # and the node-by-node chunk kernel (the previous default); the
+        # best kernel elsewhere
+        cases.append((interp, "P1", "fast", 2, "lanes, no bound"))
+        cases.append((interp, "P1", "fast", 2, "chunks"))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
             cases.append((interp, "P1", "reference", 1, "best"))
@@ -218,9 +224,7 @@ def main() -> int:
             args = ["--preset", "paper", "--interp", interp, "--criterion", crit,
                     "--method", method, "--threads", str(threads), "--stages", str(stages),
                     "--theta3-n", str(nth)]
-            env = ({"JDT_KERNEL": "portable"} if kernel == "portable" else
-                   {"JDT_PRUNE": "1" if kernel.endswith(" on") else "0"} if "pruning" in kernel
-                   else {})
+            env = KERNEL_ENV[kernel]
             r = run_case(solve, args, Path(tmp) / "b.jdtp", env)
             r.update(interp=interp, criterion=crit, method=method, threads=threads,
                      kernel=kernel, pairs_per_s=pairs / r["wall_s"])
