@@ -344,25 +344,24 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
                       const dp_node *n0, double *V, int16_t *ctrl)
 {
     kern_rows R;
-    int32_t j, m = 0, t;
+    int32_t j;
     R.th = n0->th;
     R.inv_a1 = n0->inv_a1;
     R.inv_A1 = n0->inv_A1;
     R.q2 = n0->q[2];
     R.w = c->wnode;
+    R.a0 = sc->a0;
     R.q0 = sc->q0;
     R.q1 = sc->q1;
+    R.lo = sc->lo;
+    R.hi = sc->hi;
+    R.kind = sc->kind;
+    R.n = c->nw;
     kern_intervals(&c->kg, &R, sc->a0, c->nw, sc->lo, sc->hi, sc->kind);
+    kern_rows_scan(&c->kg, Vnext, &R, V, sc->arg, sc->cost);
     for (j = 0; j < c->nw; j++) {
         if (sc->kind[j] == 1) {
-            /* compacted in place: m <= j */
-            sc->work[m] = c->wnode[j];
-            sc->a0[m] = sc->a0[j];
-            sc->q0[m] = sc->q0[j];
-            sc->q1[m] = sc->q1[j];
-            sc->lo[m] = sc->lo[j];
-            sc->hi[m] = sc->hi[j];
-            sc->idx[m++] = j;
+            ctrl[j] = (int16_t)sc->arg[j];
         } else if (sc->kind[j] == 0) {
             V[j] = INFINITY;
             ctrl[j] = -1;
@@ -378,16 +377,6 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
             V[j] = best;
             ctrl[j] = (int16_t)arg;
         }
-    }
-    R.w = sc->work;
-    R.a0 = sc->a0;
-    R.lo = sc->lo;
-    R.hi = sc->hi;
-    R.n = m;
-    kern_rows_scan(&c->kg, Vnext, &R, sc->best, sc->arg, sc->cost);
-    for (t = 0; t < m; t++) {
-        V[sc->idx[t]] = sc->best[t];
-        ctrl[sc->idx[t]] = (int16_t)sc->arg[t];
     }
 }
 
@@ -555,8 +544,7 @@ static void build_band(dp_ctx *c, const double *V, int threads)
 #endif
         double *out = c->win + (size_t)i * (size_t)c->nw;
         int32_t j;
-        kern_band(V, c->nth, c->nw, rows, KERN_BAND_COLS, i, out, tmp);
-        kern_band(V, c->nth, c->nw, rows, KERN_BAND_NARROW, i,
+        kern_band(V, c->nth, c->nw, rows, i, out,
                   c->win + nodes + (size_t)i * (size_t)c->nw, tmp);
         for (j = 0; j < c->nw; j += KERN_BAND_COLS)
             m = out[j] < m ? out[j] : m;

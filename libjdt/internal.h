@@ -208,11 +208,13 @@ void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
 /* A row's nodes for kern_rows: the row's state th, 1/a1, q[2] and
  * inv_A1 = 1 / (tau3 step * inv_a1); per node t < n, its dtheta3 w[t],
  * a0[t], q0[t], q1[t] and the controls [lo[t], hi[t]] that hold every
- * in-box one (dp.c node_interval). */
+ * in-box one (dp.c node_interval); with kind set, only the nodes with
+ * kind[t] == 1 (kern_intervals) are scanned, the others' best and arg
+ * left as they are. */
 typedef struct kern_rows {
     double th, inv_a1, q2, inv_A1;
     const double *w, *a0, *q0, *q1;
-    const int32_t *lo, *hi;
+    const int32_t *lo, *hi, *kind;
     int32_t n;
 } kern_rows;
 /* kern_scan of each node of R over [lo[t], hi[t]], into best[t], arg[t]:
@@ -228,11 +230,11 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
  * not strictly convex: the reference loop scans it). */
 void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
                     int32_t n, int32_t *lo, int32_t *hi, int32_t *kind);
-/* Row i of kern_grid.B (cols KERN_BAND_COLS) or Bn (KERN_BAND_NARROW)
- * from the stage's cost-to-go V (nth x nw nodes): out[j] for j in
- * [0, nw); tmp holds nw + cols doubles; cols is a power of two. */
+/* Row i of kern_grid.B (into out) and Bn (into outn) from the stage's
+ * cost-to-go V (nth x nw nodes), a band of rows rows: out[j], outn[j]
+ * for j in [0, nw); tmp holds nw + KERN_BAND_COLS doubles. */
 void kern_band(const double *V, int32_t nth, int32_t nw, int32_t rows,
-               int32_t cols, int32_t i, double *out, double *tmp);
+               int32_t i, double *out, double *outn, double *tmp);
 /* Row i of kern_grid.W from the stage's cost-to-go V (nw nodes a row):
  * out[j] = min V over nodes [i, i+win) x [j, j+win), j in [0, nw - win];
  * win is KERN_WIN(interp), 2 or 3. */

@@ -269,24 +269,29 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
     }
 }
 
-/* Row i of a band-minimum table: the rows' column minima, then windows
- * of 2, 4, ... cols columns by doubling (+inf past the last column). */
+/* Row i of the band-minimum tables: the rows' column minima, then
+ * windows of 2, 4, ... columns by doubling (+inf past the last column),
+ * copied out at KERN_BAND_NARROW and KERN_BAND_COLS columns. */
 KERN_CLONES
 void kern_band(const double *restrict V, int32_t nth, int32_t nw,
-               int32_t rows, int32_t cols, int32_t i, double *restrict out,
-               double *restrict tmp)
+               int32_t rows, int32_t i, double *restrict out,
+               double *restrict outn, double *restrict tmp)
 {
     int32_t a, j, w;
-    for (j = 0; j < nw + cols; j++)
+    for (j = 0; j < nw + KERN_BAND_COLS; j++)
         tmp[j] = INFINITY;
     for (a = i; a < i + rows && a < nth; a++) {
         const double *row = V + (size_t)a * (size_t)nw;
         for (j = 0; j < nw; j++)
             tmp[j] = row[j] < tmp[j] ? row[j] : tmp[j];
     }
-    for (w = 1; w < cols; w *= 2)
+    for (w = 1; w < KERN_BAND_COLS; w *= 2) {
+        if (w == KERN_BAND_NARROW)
+            for (j = 0; j < nw; j++)
+                outn[j] = tmp[j];
         for (j = 0; j < nw; j++)
             tmp[j] = tmp[j + w] < tmp[j] ? tmp[j + w] : tmp[j];
+    }
     for (j = 0; j < nw; j++)
         out[j] = tmp[j];
 }
@@ -349,6 +354,8 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
     nd.inv_A1 = R->inv_A1;
     nd.q[2] = R->q2;
     for (t = 0; t < R->n; t++) {
+        if (R->kind && R->kind[t] != 1)
+            continue;
         nd.w = R->w[t];
         nd.a0 = R->a0[t];
         nd.q[0] = R->q0[t];

@@ -591,7 +591,12 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     s.c.ia1 = _mm512_set1_pd(R->inv_a1);
     s.c.q2 = _mm512_set1_pd(R->q2);
     for (t0 = 0; t0 < R->n; t0 += 8) {
-        const __mmask8 valid = tail(t0, R->n - 1);
+        const __mmask8 valid =
+            R->kind ? (__mmask8)_mm512_mask_cmpeq_epi32_mask(
+                          (__mmask16)tail(t0, R->n - 1),
+                          _mm512_maskz_loadu_epi32((__mmask16)tail(t0, R->n - 1), R->kind + t0),
+                          _mm512_set1_epi32(1))
+                    : tail(t0, R->n - 1);
         const __m512d lod = _mm512_cvtepi32_pd(
             _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
         const __m512d hid = _mm512_cvtepi32_pd(

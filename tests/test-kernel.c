@@ -335,7 +335,8 @@ static void band_min(const double *V, int32_t nth, int32_t nw, int rows,
  * successors leaving the box.  V is high but for sparse low nodes, so a
  * band lookup that misses a row or column is often caught.  Rows have 1 to 19 nodes (masked tails)
  * and each node its own random interval, widened to hold every in-box
- * control (the contract dp.c's node_interval keeps). */
+ * control (the contract dp.c's node_interval keeps); half of them mark
+ * some nodes as not to be scanned (kind != 1), which must stay untouched. */
 START_TEST(rows_match_rule)
 {
     enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
@@ -346,7 +347,7 @@ START_TEST(rows_match_rule)
         kern_grid K;
         kern_rows R;
         double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX];
-        int32_t lo[NMAX], hi[NMAX], arg[NMAX], n, t, u;
+        int32_t lo[NMAX], hi[NMAX], arg[NMAX], kind[NMAX], n, t, u;
         int isa, band;
         double hu;
         memset(&K, 0, sizeof K);
@@ -447,6 +448,10 @@ START_TEST(rows_match_rule)
         R.q1 = q1;
         R.lo = lo;
         R.hi = hi;
+        /* half the rounds pass a kind per node: only kind 1 is scanned */
+        for (t = 0; t < n; t++)
+            kind[t] = urand(0, 1) < 0.25 ? (urand(0, 1) < 0.5 ? 0 : 2) : 1;
+        R.kind = round % 4 < 2 ? kind : NULL;
         R.n = n;
         for (isa = 0; isa < 2; isa++) {
             if (isa == 1 && kern_isa() != KERN_ISA_AVX512)
@@ -455,11 +460,21 @@ START_TEST(rows_match_rule)
             for (band = 0; band < 2; band++) {
                 K.B = band ? B : NULL;
                 K.Bn = band ? Bn : NULL;
+                for (t = 0; t < n; t++) {
+                    best[t] = -7.0;
+                    arg[t] = -7;
+                }
                 kern_rows_scan(&K, V, &R, best, arg, out);
                 for (t = 0; t < n; t++) {
                     kern_node nd;
                     double bb;
                     int32_t b;
+                    if (R.kind && kind[t] != 1) {
+                        ck_assert_msg(best[t] == -7.0 && arg[t] == -7,
+                                      "round %d isa %d: node %d of kind %d written",
+                                      round, K.isa, t, kind[t]);
+                        continue;
+                    }
                     nd.th = R.th;
                     nd.w = w[t];
                     nd.a0 = a0[t];
@@ -499,25 +514,30 @@ END_TEST
 START_TEST(band_rows_match_definition)
 {
     enum { MAXN = 40 };
-    static double V[MAXN * MAXN], B[MAXN * MAXN], row[MAXN],
-        tmp[MAXN + KERN_BAND_COLS];
+    static double V[MAXN * MAXN], B[MAXN * MAXN], Bn[MAXN * MAXN], row[MAXN],
+        rown[MAXN], tmp[MAXN + KERN_BAND_COLS];
     int round;
     for (round = 0; round < 2000; round++) {
         const int32_t nth = 1 + (int32_t)urand(0, MAXN - 1);
         const int32_t nw = 1 + (int32_t)urand(0, MAXN - 1);
-        const int32_t rows = round % 2 ? 3 : 2;
-        const int32_t cols = round % 4 < 2 ? KERN_BAND_COLS : KERN_BAND_NARROW;
+        const int32_t rows = 1 + (int32_t)urand(0, 12);
         int32_t i, j;
         for (i = 0; i < nth * nw; i++)
             V[i] = urand(0, 1) < 0.2 ? INFINITY : urand(-5, 5);
-        band_min(V, nth, nw, rows, cols, B);
+        band_min(V, nth, nw, rows, KERN_BAND_COLS, B);
+        band_min(V, nth, nw, rows, KERN_BAND_NARROW, Bn);
         for (i = 0; i < nth; i++) {
-            kern_band(V, nth, nw, rows, cols, i, row, tmp);
-            for (j = 0; j < nw; j++)
+            kern_band(V, nth, nw, rows, i, row, rown, tmp);
+            for (j = 0; j < nw; j++) {
                 ck_assert_msg(memcmp(&row[j], &B[i * nw + j], sizeof row[j]) == 0,
-                              "round %d (%d x %d, %d x %d) at (%d, %d): %.17g, "
+                              "round %d (%d x %d, %d rows) at (%d, %d): %.17g, "
                               "definition %.17g",
-                              round, nth, nw, rows, cols, i, j, row[j], B[i * nw + j]);
+                              round, nth, nw, rows, i, j, row[j], B[i * nw + j]);
+                ck_assert_msg(memcmp(&rown[j], &Bn[i * nw + j], sizeof rown[j]) == 0,
+                              "round %d (%d x %d, %d rows, narrow) at (%d, %d): %.17g, "
+                              "definition %.17g",
+                              round, nth, nw, rows, i, j, rown[j], Bn[i * nw + j]);
+            }
         }
     }
 }
@@ -568,6 +588,7 @@ START_TEST(intervals_hold_every_inbox_control)
         R.w = w;
         R.q0 = q0;
         R.q1 = q1;
+        R.kind = NULL;
         R.n = n;
         kern_intervals(&K, &R, a0, n, lo, hi, kind);
         for (t = 0; t < n; t++) {
