@@ -775,6 +775,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.kg.idt = c.idt;
         c.kg.ihalf_dt2 = c.ihalf_dt2;
         c.kg.nu = c.nu;
+        c.kg.hu = c.hu;
         {
             /* a band's rows: those the successors of about twelve dtheta3
              * columns of controls cross (theta' moves dt / 2 for each unit

@@ -158,10 +158,12 @@ typedef struct kern_grid {
      * B[i nw + j] = min V over rows [i, i + KERN_BAND_ROWS(interp)) and
      * columns [j, j + KERN_BAND_COLS), both cut at the grid's edge, built
      * row by row by kern_band(); Vmin = min of V_{k+1} over every node. */
-    const double *B, *Bn; /* Bn: the same over KERN_BAND_NARROW columns */
+    const double *B, *Bn; /* Bn: the same over KERN_BAND_NARROW columns,
+                             in the same allocation after B */
     double Vmin;
     double idt, ihalf_dt2; /* dp.c's reciprocals, for kern_intervals */
     int32_t brows;         /* rows of a band of B and Bn */
+    double hu;             /* tau3 step: tau[u] == tau[0] + u * hu */
     int32_t nu;            /* controls */
 } kern_grid;
 

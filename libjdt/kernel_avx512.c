@@ -105,6 +105,9 @@ typedef struct scan {
     __m256i nw, ilim, jlim; /* nearest: n - 1; bilinear: n - 2 */
     __m512d nwd, ilimd, jlimd; /* the same as doubles */
     __m512i nwq;
+    /* kern_rows: the row's reciprocals for its bounds, and tau3 = tau0 +
+     * u hu (the bits of K->tau) */
+    __m512d idt, iq2, a1, tau0, hu;
     const double *tau, *V;
     int32_t hi;
 } scan;
@@ -418,6 +421,13 @@ TGT INL __m512d cost_at(const kern_grid *K, const scan *s, __m512d t, __mmask8 m
                                            : cost_bilinear(s, t, m);
 }
 
+/* tau3 of controls u (integral doubles): K->tau[u], bit for bit (dp.c
+ * and the tests build the table as tau[0] + u step). */
+TGT INL __m512d tau_of(const scan *s, __m512d u)
+{
+    return _mm512_add_pd(s->tau0, _mm512_mul_pd(u, s->hu));
+}
+
 /* The position of control t's successor, clamped into the box, as
  * lookup indices (i, j); alpha comes back. */
 TGT INL __m512d succ_index(const scan *s, __m512d t, int nearest, __m256i *i,
@@ -459,17 +469,17 @@ TGT INL __m512d band_low(const kern_grid *K, const scan *s, __mmask8 valid,
     const __mmask8 nar = (__mmask8)(ok & _mm256_movemask_ps(_mm256_castsi256_ps(narrow)));
     const __mmask8 mid = (__mmask8)(ok & ~nar);
     const __m512d vmin = _mm512_set1_pd(K->Vmin);
-    __m512d b1, b2;
-    b1 = _mm512_mask_i32gather_pd(vmin, mid, _mm256_add_epi32(row, j0), K->B, 8);
-    b2 = _mm512_mask_i32gather_pd(
-        vmin, mid,
-        _mm256_add_epi32(row, _mm256_max_epi32(_mm256_sub_epi32(j1, _mm256_set1_epi32(KERN_BAND_COLS - 1)), zero)),
-        K->B, 8);
-    b1 = _mm512_mask_i32gather_pd(b1, nar, _mm256_add_epi32(row, j0), K->Bn, 8);
-    b2 = _mm512_mask_i32gather_pd(
-        b2, nar,
-        _mm256_add_epi32(row, _mm256_max_epi32(_mm256_sub_epi32(j1, _mm256_set1_epi32(KERN_BAND_NARROW - 1)), zero)),
-        K->Bn, 8);
+    /* Bn follows B in one table (kern_grid.Bn = B + nodes): the narrow
+     * lanes read it with their index offset by Bn - B */
+    const __m256i w = _mm256_blendv_epi8(_mm256_set1_epi32(KERN_BAND_COLS - 1),
+                                         _mm256_set1_epi32(KERN_BAND_NARROW - 1), narrow);
+    const __m512i off = _mm512_maskz_mov_epi64(nar, _mm512_set1_epi64((long long)(K->Bn - K->B)));
+    const __m512i o1 = _mm512_add_epi64(_mm512_cvtepi32_epi64(_mm256_add_epi32(row, j0)), off);
+    const __m512i o2 = _mm512_add_epi64(
+        _mm512_cvtepi32_epi64(_mm256_add_epi32(row, _mm256_max_epi32(_mm256_sub_epi32(j1, w), zero))), off);
+    const __m512d b1 = _mm512_mask_i64gather_pd(vmin, ok, o1, K->B, 8);
+    const __m512d b2 = _mm512_mask_i64gather_pd(vmin, ok, o2, K->B, 8);
+    (void)mid;
     return _mm512_min_pd(b1, b2);
 }
 
@@ -501,14 +511,15 @@ TGT INL __m512d half_width(const scan *s, __m512d av, __m512d Pv, __m512d A,
     const bcast *c = &s->c;
     const __m512d eps = _mm512_set1_pd(1e-12);
     const __m512d Vsafe = _mm512_sub_pd(Vlow, _mm512_mul_pd(eps, _mm512_abs_pd(Vlow)));
+    /* the reciprocals' rounding (an ulp) is far inside the margins */
     const __m512d Pmax = _mm512_add_pd(
-        _mm512_div_pd(_mm512_sub_pd(b0, Vsafe), c->dt),
+        _mm512_mul_pd(_mm512_sub_pd(b0, Vsafe), s->idt),
         _mm512_mul_pd(eps, _mm512_add_pd(
-                               _mm512_div_pd(_mm512_add_pd(_mm512_abs_pd(b0), _mm512_abs_pd(Vsafe)), c->dt),
+                               _mm512_mul_pd(_mm512_add_pd(_mm512_abs_pd(b0), _mm512_abs_pd(Vsafe)), s->idt),
                                _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(c->q0),
                                                            _mm512_mul_pd(_mm512_abs_pd(c->q1), A)),
                                              _mm512_mul_pd(c->q2, _mm512_mul_pd(A, A))))));
-    const __m512d d = _mm512_div_pd(_mm512_sub_pd(Pmax, Pv), c->q2);
+    const __m512d d = _mm512_mul_pd(_mm512_sub_pd(Pmax, Pv), s->iq2);
     /* max(0, NaN) is NaN, which keeps that side's end at lo or hi */
     const __m512d half = _mm512_sqrt_pd(_mm512_max_pd(s->zero, d));
     (void)av;
@@ -531,12 +542,9 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
     const int nearest = K->interp == JDT_INTERP_NEAREST;
     __m512d af, am, al, A, Pv, VL, VR, lo2, hi2;
     __m256i i_f, j_f, i_m, j_m, i_l, j_l;
-    af = succ_index(s, _mm512_mask_i32gather_pd(s->zero, valid, _mm512_cvttpd_epi32(lod), s->tau, 8),
-                    nearest, &i_f, &j_f);
-    am = succ_index(s, _mm512_mask_i32gather_pd(s->zero, valid, _mm512_cvttpd_epi32(u0), s->tau, 8),
-                    nearest, &i_m, &j_m);
-    al = succ_index(s, _mm512_mask_i32gather_pd(s->zero, valid, _mm512_cvttpd_epi32(hid), s->tau, 8),
-                    nearest, &i_l, &j_l);
+    af = succ_index(s, tau_of(s, lod), nearest, &i_f, &j_f);
+    am = succ_index(s, tau_of(s, u0), nearest, &i_m, &j_m);
+    al = succ_index(s, tau_of(s, hid), nearest, &i_l, &j_l);
     (void)am;
     VL = band_low(K, s, valid, nearest, i_f, j_f, i_m, j_m);
     VR = band_low(K, s, valid, nearest, i_m, j_m, i_l, j_l);
@@ -590,6 +598,11 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     scan_grid(K, V, &s);
     s.c.ia1 = _mm512_set1_pd(R->inv_a1);
     s.c.q2 = _mm512_set1_pd(R->q2);
+    s.idt = _mm512_set1_pd(K->idt);
+    s.iq2 = _mm512_set1_pd(1.0 / R->q2);
+    s.a1 = _mm512_set1_pd(1.0 / R->inv_a1);
+    s.tau0 = _mm512_set1_pd(K->tau[0]);
+    s.hu = _mm512_set1_pd(K->hu);
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid =
             R->kind ? (__mmask8)_mm512_mask_cmpeq_epi32_mask(
@@ -611,16 +624,14 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         s.c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
         if (K->B) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
-            av = _mm512_div_pd(_mm512_sub_pd(s.zero, s.c.q1),
-                               _mm512_mul_pd(_mm512_set1_pd(2.0), s.c.q2));
-            u0 = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_div_pd(av, s.c.ia1), s.c.a0),
-                                             _mm512_set1_pd(K->tau[0])),
+            av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
+                               _mm512_mul_pd(_mm512_set1_pd(0.5), s.iq2));
+            u0 = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(av, s.a1), s.c.a0),
+                                             s.tau0),
                                _mm512_set1_pd(K->ihu));
             u0 = _mm512_roundscale_pd(u0, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
             u0 = _mm512_max_pd(_mm512_min_pd(u0, hid), lod);
-            b0 = cost_at(K, &s, _mm512_mask_i32gather_pd(s.zero, valid, _mm512_cvttpd_epi32(u0),
-                                                         s.tau, 8),
-                         valid);
+            b0 = cost_at(K, &s, tau_of(&s, u0), valid);
             rows_bound(K, &s, R, valid, lod, hid, av, u0, b0, &l2, &h2);
         } else {
             l2 = lod;

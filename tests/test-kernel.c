@@ -340,7 +340,9 @@ static void band_min(const double *V, int32_t nth, int32_t nw, int rows,
 START_TEST(rows_match_rule)
 {
     enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
-    static double V[NTH * NW], B[NTH * NW], Bn[NTH * NW], tau[NU], out[NU];
+    /* Bn after B in one table, as dp.c lays them out */
+    static double V[NTH * NW], BB[2 * NTH * NW], tau[NU], out[NU];
+    double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0;
     for (round = 0; round < 6000; round++) {
         const int exact = round % 2 == 0;
@@ -393,6 +395,7 @@ START_TEST(rows_match_rule)
             tau[u] = -10.0 + (double)u * hu;
         K.tau = tau;
         K.ihu = 1.0 / hu;
+        K.hu = hu;
         K.brows = KERN_BAND_ROWS(K.interp);
         band_min(V, NTH, NW, K.brows, KERN_BAND_COLS, B);
         band_min(V, NTH, NW, K.brows, KERN_BAND_NARROW, Bn);
