@@ -63,13 +63,16 @@ TGT INL __m512d crit(__m512d alpha, const bcast *c)
 }
 
 /* Eight controls t (lanes in m): P and the successor (th2, w2);
- * returns the lanes of m whose successor lies in the box. */
+ * returns the lanes of m whose successor lies in the box (all of m if
+ * boxed). */
 TGT INL __mmask8 lanes(__m512d t, __mmask8 m, const bcast *c,
-                       __m512d *P, __m512d *th2, __m512d *w2)
+                       __m512d *P, __m512d *th2, __m512d *w2, int boxed)
 {
     const __m512d alpha = step(t, c, th2, w2);
     __mmask8 in = m;
     *P = crit(alpha, c);
+    if (boxed) /* the caller knows every lane of m is in the box */
+        return in;
     in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmin, _CMP_GE_OQ);
     in = _mm512_mask_cmp_pd_mask(in, *th2, c->thmax, _CMP_LE_OQ);
     in = _mm512_mask_cmp_pd_mask(in, *w2, c->wmin, _CMP_GE_OQ);
@@ -132,10 +135,10 @@ TGT INL __m256i axis_index(__m512d x, __m512d min, __m512d ih, __m256i lim,
 /* The costs of controls t (lanes in m), nearest node: +inf in the lanes
  * outside m or the box.  The node index i nw + j is formed in doubles
  * (exact integers) from the same truncations as axis_index. */
-TGT INL __m512d cost_nearest(const scan *s, __m512d t, __mmask8 m)
+TGT INL __m512d cost_nearest(const scan *s, __m512d t, __mmask8 m, int boxed)
 {
     __m512d P, th2, w2, v, fi, fj;
-    const __mmask8 in = lanes(t, m, &s->c, &P, &th2, &w2);
+    const __mmask8 in = lanes(t, m, &s->c, &P, &th2, &w2, boxed);
     /* in-box lanes: x >= min, so the position is >= 0 */
     fi = _mm512_roundscale_pd(
         _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth), s->half),
@@ -154,7 +157,7 @@ TGT INL void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
                            __m512d *vidx, int any)
 {
     const __mmask8 m = tail(u, s->hi);
-    keep_min(cost_nearest(s, _mm512_maskz_loadu_pd(m, s->tau + u), m),
+    keep_min(cost_nearest(s, _mm512_maskz_loadu_pd(m, s->tau + u), m, 0),
              _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin, vidx, any);
 }
 
@@ -169,11 +172,11 @@ TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f, const scan *s)
 
 /* The same with the bilinear lookup: the cell (trunc, at most n - 2) and
  * the weights as axis_index and lookup_blend, the index in doubles. */
-TGT INL __m512d cost_bilinear(const scan *s, __m512d t, __mmask8 m)
+TGT INL __m512d cost_bilinear(const scan *s, __m512d t, __mmask8 m, int boxed)
 {
     __m512d P, th2, w2, ux, uy, fi, fj, fx, fy, r00, r01, r10, r11, v;
     __m512i o, o1;
-    const __mmask8 in = lanes(t, m, &s->c, &P, &th2, &w2);
+    const __mmask8 in = lanes(t, m, &s->c, &P, &th2, &w2, boxed);
     ux = _mm512_mul_pd(_mm512_sub_pd(th2, s->c.thmin), s->ihth);
     uy = _mm512_mul_pd(_mm512_sub_pd(w2, s->c.wmin), s->ihw);
     fi = _mm512_min_pd(_mm512_roundscale_pd(ux, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), s->ilimd);
@@ -195,7 +198,7 @@ TGT INL void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
                             __m512d *vidx, int any)
 {
     const __mmask8 m = tail(u, s->hi);
-    keep_min(cost_bilinear(s, _mm512_maskz_loadu_pd(m, s->tau + u), m),
+    keep_min(cost_bilinear(s, _mm512_maskz_loadu_pd(m, s->tau + u), m, 0),
              _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin, vidx, any);
 }
 
@@ -417,8 +420,8 @@ TGT void kern_scan_batch_avx512(const kern_grid *K, const double *V,
 
 TGT INL __m512d cost_at(const kern_grid *K, const scan *s, __m512d t, __mmask8 m)
 {
-    return K->interp == JDT_INTERP_NEAREST ? cost_nearest(s, t, m)
-                                           : cost_bilinear(s, t, m);
+    return K->interp == JDT_INTERP_NEAREST ? cost_nearest(s, t, m, 0)
+                                           : cost_bilinear(s, t, m, 0);
 }
 
 /* tau3 of controls u (integral doubles): K->tau[u], bit for bit (dp.c
@@ -573,28 +576,80 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
 /* Controls klo..khi in increasing order for the lanes in live: the strict
  * < keeps the first of equal costs. */
 TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
-                       int nearest, __m512d *vmin, __m512d *vidx)
+                       int nearest, int boxed, __m512d *vmin, __m512d *vidx)
 {
-    __m512d lmin = *vmin, lidx = *vidx, kd = _mm512_set1_pd((double)klo);
+    /* two running minima, of the even and the odd steps from klo, each
+     * in increasing order; merged with equal costs to the lower index */
+    __m512d amin = *vmin, aidx = *vidx, bmin = s->inf, bidx = _mm512_set1_pd(-1.0);
+    __m512d kd = _mm512_set1_pd((double)klo);
+    const __m512d two = _mm512_set1_pd(2.0), one = s->one;
     int32_t k;
-    for (k = klo; k <= khi; k++) {
-        const __m512d t = _mm512_set1_pd(s->tau[k]);
-        const __m512d cost = nearest ? cost_nearest(s, t, live) : cost_bilinear(s, t, live);
-        const __mmask8 lt = _mm512_cmp_pd_mask(cost, lmin, _CMP_LT_OQ);
-        lmin = _mm512_mask_mov_pd(lmin, lt, cost);
-        lidx = _mm512_mask_mov_pd(lidx, lt, kd);
-        kd = _mm512_add_pd(kd, s->one);
+    __mmask8 lt;
+    for (k = klo; k + 1 <= khi; k += 2) {
+        const __m512d ca = nearest ? cost_nearest(s, _mm512_set1_pd(s->tau[k]), live, boxed)
+                                   : cost_bilinear(s, _mm512_set1_pd(s->tau[k]), live, boxed);
+        const __m512d cb = nearest ? cost_nearest(s, _mm512_set1_pd(s->tau[k + 1]), live, boxed)
+                                   : cost_bilinear(s, _mm512_set1_pd(s->tau[k + 1]), live, boxed);
+        const __mmask8 la = _mm512_cmp_pd_mask(ca, amin, _CMP_LT_OQ);
+        const __mmask8 lb = _mm512_cmp_pd_mask(cb, bmin, _CMP_LT_OQ);
+        amin = _mm512_mask_mov_pd(amin, la, ca);
+        aidx = _mm512_mask_mov_pd(aidx, la, kd);
+        bmin = _mm512_mask_mov_pd(bmin, lb, cb);
+        bidx = _mm512_mask_mov_pd(bidx, lb, _mm512_add_pd(kd, one));
+        kd = _mm512_add_pd(kd, two);
     }
-    *vmin = lmin;
-    *vidx = lidx;
+    if (k <= khi) {
+        const __m512d ca = nearest ? cost_nearest(s, _mm512_set1_pd(s->tau[k]), live, boxed)
+                                   : cost_bilinear(s, _mm512_set1_pd(s->tau[k]), live, boxed);
+        const __mmask8 la = _mm512_cmp_pd_mask(ca, amin, _CMP_LT_OQ);
+        amin = _mm512_mask_mov_pd(amin, la, ca);
+        aidx = _mm512_mask_mov_pd(aidx, la, kd);
+    }
+    /* b wins where lower, or equal with a lower index (a's -1: none) */
+    lt = _mm512_cmp_pd_mask(bmin, amin, _CMP_LT_OQ) |
+         (_mm512_cmp_pd_mask(bmin, amin, _CMP_EQ_OQ) &
+          _mm512_cmp_pd_mask(bidx, aidx, _CMP_LT_OQ) &
+          _mm512_cmp_pd_mask(bidx, s->zero, _CMP_GE_OQ));
+    *vmin = _mm512_mask_mov_pd(amin, lt, bmin);
+    *vidx = _mm512_mask_mov_pd(aidx, lt, bidx);
 }
 
+/* The lanes of nodes t0..t0+7 of R to scan: in the row, and of kind 1. */
+TGT INL __mmask8 rows_valid(const kern_rows *R, int32_t t0)
+{
+    const __mmask8 in = tail(t0, R->n - 1);
+    if (!R->kind)
+        return in;
+    return (__mmask8)_mm512_mask_cmpeq_epi32_mask(
+        (__mmask16)in, _mm512_maskz_loadu_epi32((__mmask16)in, R->kind + t0),
+        _mm512_set1_epi32(1));
+}
+
+/* Nodes t0..t0+7 of R into the scan's per-lane state; [lo, hi] as
+ * doubles. */
+TGT INL void rows_load(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d th,
+                       scan *s, __m512d *lod, __m512d *hid)
+{
+    *lod = _mm512_cvtepi32_pd(
+        _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
+    *hid = _mm512_cvtepi32_pd(
+        _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->hi + t0)));
+    s->c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
+    s->c.thw = _mm512_add_pd(th, _mm512_mul_pd(s->c.w, s->c.dt));
+    s->c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
+    s->c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
+    s->c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
+}
+
+/* In two passes over the row: every group's bound first (independent
+ * groups, so that their latencies overlap), then every group's scan. */
 TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *R,
                           double *best, int32_t *arg)
 {
     scan s;
     int32_t t0;
     const __m512d th = _mm512_set1_pd(R->th);
+    double *const wl = R->work, *const wh = R->work + ((R->n + 7) & ~7);
     scan_grid(K, V, &s);
     s.c.ia1 = _mm512_set1_pd(R->inv_a1);
     s.c.q2 = _mm512_set1_pd(R->q2);
@@ -604,24 +659,9 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     s.tau0 = _mm512_set1_pd(K->tau[0]);
     s.hu = _mm512_set1_pd(K->hu);
     for (t0 = 0; t0 < R->n; t0 += 8) {
-        const __mmask8 valid =
-            R->kind ? (__mmask8)_mm512_mask_cmpeq_epi32_mask(
-                          (__mmask16)tail(t0, R->n - 1),
-                          _mm512_maskz_loadu_epi32((__mmask16)tail(t0, R->n - 1), R->kind + t0),
-                          _mm512_set1_epi32(1))
-                    : tail(t0, R->n - 1);
-        const __m512d lod = _mm512_cvtepi32_pd(
-            _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
-        const __m512d hid = _mm512_cvtepi32_pd(
-            _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->hi + t0)));
-        __m512d av, u0, b0, l2, h2, vmin = s.inf, vidx = _mm512_set1_pd(-1.0);
-        __mmask8 live;
-        int32_t klo, khi;
-        s.c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
-        s.c.thw = _mm512_add_pd(th, _mm512_mul_pd(s.c.w, s.c.dt));
-        s.c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
-        s.c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
-        s.c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
+        const __mmask8 valid = rows_valid(R, t0);
+        __m512d lod, hid, av, u0, b0, l2, h2;
+        rows_load(R, t0, valid, th, &s, &lod, &hid);
         if (K->B) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
             av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
@@ -637,17 +677,38 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             l2 = lod;
             h2 = hid;
         }
-        live = (__mmask8)(valid & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
+        _mm512_storeu_pd(wl + t0, l2);
+        _mm512_storeu_pd(wh + t0, h2);
+    }
+    for (t0 = 0; t0 < R->n; t0 += 8) {
+        const __mmask8 valid = rows_valid(R, t0);
+        const __m512d l2 = _mm512_loadu_pd(wl + t0), h2 = _mm512_loadu_pd(wh + t0);
+        const __mmask8 live = (__mmask8)(valid & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
+        __m512d lod, hid, vmin = s.inf, vidx = _mm512_set1_pd(-1.0);
         if (live) {
             /* every live lane scans the union of the lanes' intervals:
              * the controls past its own cost more than b0, so they change
              * neither its minimum nor which index reaches it */
-            klo = (int32_t)_mm512_mask_reduce_min_pd(live, l2);
-            khi = (int32_t)_mm512_mask_reduce_max_pd(live, h2);
-            if (K->interp == JDT_INTERP_NEAREST)
-                rows_loop(&s, live, klo, khi, 1, &vmin, &vidx);
-            else
-                rows_loop(&s, live, klo, khi, 0, &vmin, &vidx);
+            const int32_t klo = (int32_t)_mm512_mask_reduce_min_pd(live, l2);
+            const int32_t khi = (int32_t)_mm512_mask_reduce_max_pd(live, h2);
+            __m512d P, x, y;
+            __mmask8 boxed;
+            rows_load(R, t0, valid, th, &s, &lod, &hid);
+            /* every live lane's successors of klo and khi in the box: so
+             * are those between (the successor moves monotonically along
+             * a line, the box is convex), and the box test can go */
+            boxed = lanes(_mm512_set1_pd(s.tau[klo]), live, &s.c, &P, &x, &y, 0);
+            boxed &= lanes(_mm512_set1_pd(s.tau[khi]), live, &s.c, &P, &x, &y, 0);
+            if (boxed == live) {
+                if (K->interp == JDT_INTERP_NEAREST)
+                    rows_loop(&s, live, klo, khi, 1, 1, &vmin, &vidx);
+                else
+                    rows_loop(&s, live, klo, khi, 0, 1, &vmin, &vidx);
+            } else if (K->interp == JDT_INTERP_NEAREST) {
+                rows_loop(&s, live, klo, khi, 1, 0, &vmin, &vidx);
+            } else {
+                rows_loop(&s, live, klo, khi, 0, 0, &vmin, &vidx);
+            }
         }
         _mm512_mask_storeu_pd(best + t0, valid, vmin);
         _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,

@@ -348,7 +348,7 @@ START_TEST(rows_match_rule)
         const int exact = round % 2 == 0;
         kern_grid K;
         kern_rows R;
-        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX];
+        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[2 * (NMAX + 7)];
         int32_t lo[NMAX], hi[NMAX], arg[NMAX], kind[NMAX], n, t, u;
         int isa, band;
         double hu;
@@ -456,6 +456,7 @@ START_TEST(rows_match_rule)
             kind[t] = urand(0, 1) < 0.25 ? (urand(0, 1) < 0.5 ? 0 : 2) : 1;
         R.kind = round % 4 < 2 ? kind : NULL;
         R.n = n;
+        R.work = work;
         for (isa = 0; isa < 2; isa++) {
             if (isa == 1 && kern_isa() != KERN_ISA_AVX512)
                 break;
