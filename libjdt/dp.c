@@ -593,7 +593,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     void *map = NULL;
     double last_ck;
     int32_t N, k, kstart;
-    int rc, threads, vmap = 0;
+    int rc, threads, vmap = 0, pending;
 
     if ((rc = jdt_problem_validate(p, err)))
         return rc;
@@ -798,7 +798,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         /* large grids: the two cost-to-go stages, the pruning table and the
          * stage slab live in file-backed pages, so anonymous memory stays
          * small whatever the grid */
-        const size_t sbytes = (nodes * 2u + 63u) / 64u * 64u;
+        const size_t sbytes = (nodes * 4u + 63u) / 64u * 64u; /* 2 slabs */
         mbytes = vbytes + sbytes + bbytes + wbytes;
         map = pf_scratch_map(w, mbytes, err, &rc);
         if (!map)
@@ -839,26 +839,47 @@ int jdt_solve(const jdt_problem *p, const char *path,
     }
     last_ck = now_s();
 
+    /* Stage k + 1's slab goes to the file (pending) while stage k is
+     * computed into the other slab: one thread writes it, then joins the
+     * rows (dynamic schedule). */
+    pending = 0;
     for (k = kstart; k >= 0; k--) {
         int16_t *slab = pf_stage_begin(w, k, err, &rc);
         long nfeas = 0;
+        int wrc = JDT_OK;
+        jdt_error werr;
         int32_t i;
         if (!slab)
             goto out;
 #ifdef JDT_HAVE_OPENMP
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threads) reduction(+ : nfeas)
+#pragma omp parallel num_threads(threads)
 #endif
-        for (i = 0; i < c.nth; i++) {
-            const size_t off = (size_t)i * (size_t)c.nw;
+        {
 #ifdef JDT_HAVE_OPENMP
-            const dp_scratch *mine = &sc[omp_get_thread_num()];
-#else
-            const dp_scratch *mine = &sc[0];
+#pragma omp single nowait
 #endif
-            nfeas += dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
+            if (pending)
+                wrc = pf_stage_end(w, k + 1, &werr);
+#ifdef JDT_HAVE_OPENMP
+#pragma omp for schedule(dynamic, 8) reduction(+ : nfeas)
+#endif
+            for (i = 0; i < c.nth; i++) {
+                const size_t off = (size_t)i * (size_t)c.nw;
+#ifdef JDT_HAVE_OPENMP
+                const dp_scratch *mine = &sc[omp_get_thread_num()];
+#else
+                const dp_scratch *mine = &sc[0];
+#endif
+                nfeas += dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
+            }
         }
-        if ((rc = pf_stage_end(w, k, err)))
+        if (pending && wrc) {
+            if (err)
+                *err = werr;
+            rc = wrc;
             goto out;
+        }
+        pending = 1;
         if (nfeas == 0) {
             rc = err_set(err, JDT_E_UNREACHABLE,
                          "no theta3 node of the grid is feasible at stage %ld "
@@ -876,9 +897,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
         if (k > 0 && k - 1 < N - 2)
             build_bounds(&c, Vnext, threads);
         if (o.progress && o.progress(o.userdata, N - k, N)) {
-            /* resumable: a last checkpoint, then keep both files */
+            /* resumable: stage k's slab written, a last checkpoint, then
+             * keep both files */
             jdt_error e2;
             const int keep = o.resume && k > 0 &&
+                             pf_stage_end(w, k, &e2) == JDT_OK &&
                              pf_checkpoint(w, k, Vnext, &e2) == JDT_OK;
             rc = err_set(err, JDT_E_CANCELLED,
                          "solve cancelled by the progress callback after %ld of "
@@ -894,11 +917,16 @@ int jdt_solve(const jdt_problem *p, const char *path,
         }
         if (k > 0 && o.checkpoint_s >= 0.0 &&
             now_s() - last_ck >= o.checkpoint_s) {
-            if ((rc = pf_checkpoint(w, k, Vnext, err)))
+            /* the checkpoint counts stage k: its slab goes first */
+            pending = 0;
+            if ((rc = pf_stage_end(w, k, err)) ||
+                (rc = pf_checkpoint(w, k, Vnext, err)))
                 goto out;
             last_ck = now_s();
         }
     }
+    if (pending && (rc = pf_stage_end(w, 0, err)))
+        goto out;
     /* Vnext now holds V_0 */
     {
         const double v0 = lookup_cost(Vnext, c.ath, c.hth, c.aw, c.hw,

@@ -275,8 +275,11 @@ uint32_t crc32c_portable(uint32_t crc, const void *buf, size_t len);
 typedef struct pf_writer pf_writer;
 int pf_create(const char *path, const jdt_problem *p, pf_writer **out,
               jdt_error *err);
-/* Pointer to stage k's slab, valid until the next pf_ call. */
+/* Pointer to stage k's slab (one of two, by k's parity: stage k + 1's
+ * stays intact while k is filled), valid until the writer is gone. */
 int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc);
+/* Stage k's slab to the file; stages end in decreasing k, each before a
+ * checkpoint or commit that counts it, and never two at once. */
 int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err);
 int pf_commit(pf_writer *w, const double *cost0, double cost_start,
               jdt_error *err);
@@ -295,8 +298,8 @@ int pf_resume(pf_writer *w, double *V, int16_t *slab, int32_t *k);
 #define PF_SCRATCH_MIN ((size_t)32 << 20)
 void *pf_scratch_map(pf_writer *w, size_t bytes, jdt_error *err, int *rc);
 void pf_scratch_unmap(void *map, size_t bytes);
-/* Fill stages in buf (slab_bytes, owned by the caller) instead of a
- * buffer of the writer's own. */
+/* Fill stages in buf (two slabs, 2 slab_bytes, owned by the caller)
+ * instead of a buffer of the writer's own. */
 void pf_use_slab(pf_writer *w, int16_t *buf);
 
 /* Private view of an open policy used by trace.c. */

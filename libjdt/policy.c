@@ -283,7 +283,8 @@ struct pf_writer {
     uint32_t hdr_crc; /* CRC-32C of the partial file's initial header */
     pf_meta m;
     uint32_t *crc;
-    int16_t *slab; /* the stage being filled */
+    int16_t *slab; /* two slabs: stage k fills slab + (k & 1) nodes, so
+                      one can be written while the next is filled */
     int own_slab;  /* slab is ours to free */
 };
 
@@ -643,21 +644,26 @@ int pf_resume(pf_writer *w, double *V, int16_t *slab, int32_t *k_out)
     return found;
 }
 
+/* Stage k's half of the two slabs. */
+static int16_t *slab_of(const pf_writer *w, int32_t k)
+{
+    return w->slab + (size_t)(k & 1) * (size_t)w->m.L.nodes;
+}
+
 int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
 {
-    (void)k;
     if (!w->slab) {
         w->own_slab = 1;
-        w->slab = malloc((size_t)w->m.L.slab_bytes);
+        w->slab = malloc(2u * (size_t)w->m.L.slab_bytes);
         if (!w->slab) {
             *rc = err_set(err, JDT_E_NOMEM,
-                          "cannot allocate a %llu-byte stage slab",
+                          "cannot allocate two %llu-byte stage slabs",
                           (unsigned long long)w->m.L.slab_bytes);
             return NULL;
         }
     }
     *rc = 0;
-    return w->slab;
+    return slab_of(w, k);
 }
 
 /* The slab goes to the file with pwrite from one reused buffer: its pages
@@ -665,9 +671,10 @@ int16_t *pf_stage_begin(pf_writer *w, int32_t k, jdt_error *err, int *rc)
  * written), and the page cache writes them back and lets them go. */
 int pf_stage_end(pf_writer *w, int32_t k, jdt_error *err)
 {
+    const int16_t *slab = slab_of(w, k);
     int rc;
-    w->crc[k] = crc32c(0, w->slab, (size_t)w->m.L.slab_bytes);
-    if ((rc = write_all(w->fd, w->slab, (size_t)w->m.L.slab_bytes,
+    w->crc[k] = crc32c(0, slab, (size_t)w->m.L.slab_bytes);
+    if ((rc = write_all(w->fd, slab, (size_t)w->m.L.slab_bytes,
                         slab_off(w, k), w->tmp, err)))
         return rc;
     w->m.completed++;
