@@ -683,8 +683,13 @@ int jdt_solve(const jdt_problem *p, const char *path,
     nodes = (size_t)c.nth * (size_t)c.nw;
 
     vbytes = 2 * nodes * sizeof *Vnext;
+    bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
+    wbytes = c.prune ? nodes * sizeof *c.win : c.band ? 2 * nodes * sizeof *c.win : 0;
     {
-        /* JDT_SCRATCH_MIN=BYTES moves the threshold (tests) */
+        /* the tables and the two slabs go to the scratch mapping once
+         * they reach PF_SCRATCH_MIN together, so that anonymous memory
+         * stays under 64 MiB whatever the grid; JDT_SCRATCH_MIN=BYTES
+         * moves the threshold (tests) */
         const char *e = getenv("JDT_SCRATCH_MIN");
         size_t lim = PF_SCRATCH_MIN;
         if (e && *e) {
@@ -693,15 +698,13 @@ int jdt_solve(const jdt_problem *p, const char *path,
             if (*end == '\0')
                 lim = (size_t)v;
         }
-        vmap = vbytes >= lim;
+        vmap = vbytes + bbytes + wbytes + 4 * nodes >= lim;
     }
     if (!vmap) {
         Vnext = malloc(nodes * sizeof *Vnext);
         Vcur = malloc(nodes * sizeof *Vcur);
     } /* else mapped from a scratch file once the writer exists */
     feas = malloc((size_t)c.nth);
-    bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
-    wbytes = c.prune ? nodes * sizeof *c.win : c.band ? 2 * nodes * sizeof *c.win : 0;
     if (!vmap && c.bound)
         c.bmin = malloc(bbytes);
     if (!vmap && (c.prune || c.band))
