@@ -18,7 +18,8 @@
  *    and V = +inf.  Nodes are independent, so any thread count gives the
  *    same bits.
  *  - Only V_k and V_{k+1} are in memory; each stage's slab goes to the
- *    policy file as soon as it is done.
+ *    policy file while the next stage is computed (two slabs), and before
+ *    any checkpoint or the commit that counts it.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
@@ -535,7 +536,7 @@ static void build_band(dp_ctx *c, const double *V, int threads)
     int32_t i;
     (void)threads;
 #ifdef JDT_HAVE_OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : m)
+#pragma omp parallel for schedule(static) num_threads(threads)
 #endif
     for (i = 0; i < c->nth; i++) {
 #ifdef JDT_HAVE_OPENMP
@@ -543,10 +544,13 @@ static void build_band(dp_ctx *c, const double *V, int threads)
 #else
         double *tmp = c->bandtmp;
 #endif
-        double *out = c->win + (size_t)i * (size_t)c->nw;
-        int32_t j;
-        kern_band(V, c->nth, c->nw, rows, i, out,
+        kern_band(V, c->nth, c->nw, rows, i, c->win + (size_t)i * (size_t)c->nw,
                   c->win + nodes + (size_t)i * (size_t)c->nw, tmp);
+    }
+    /* every node lies in some B[i nw + j], j a multiple of the width */
+    for (i = 0; i < c->nth; i++) {
+        const double *out = c->win + (size_t)i * (size_t)c->nw;
+        int32_t j;
         for (j = 0; j < c->nw; j += KERN_BAND_COLS)
             m = out[j] < m ? out[j] : m;
     }

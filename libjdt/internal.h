@@ -155,9 +155,9 @@ typedef struct kern_grid {
     const double *W;
     double ihu;       /* 1 / tau3 step */
     /* Band minima of V_{k+1} for kern_rows, or NULL:
-     * B[i nw + j] = min V over rows [i, i + KERN_BAND_ROWS(interp)) and
-     * columns [j, j + KERN_BAND_COLS), both cut at the grid's edge, built
-     * row by row by kern_band(); Vmin = min of V_{k+1} over every node. */
+     * B[i nw + j] = min V over rows [i, i + brows) and columns
+     * [j, j + KERN_BAND_COLS), both cut at the grid's edge, built row by
+     * row by kern_band(); Vmin = min of V_{k+1} over every node. */
     const double *B, *Bn; /* Bn: the same over KERN_BAND_NARROW columns,
                              in the same allocation after B */
     double Vmin;
@@ -167,9 +167,11 @@ typedef struct kern_grid {
     int32_t nu;            /* controls */
 } kern_grid;
 
-/* The band of kern_grid.B: the rows every successor of a node's in-box
- * controls reads lie in one band if they span at most KERN_BAND_ROWS
- * rows, the columns in two bands if they span at most 2 KERN_BAND_COLS. */
+/* The bands of kern_grid.B: the rows that the successors of a side of a
+ * node's controls read lie in one band if they span at most brows rows,
+ * at least KERN_BAND_ROWS (the lookup's own: 2 nearest, 3 bilinear); the
+ * columns in two bands if they span at most 2 KERN_BAND_COLS (2
+ * KERN_BAND_NARROW for Bn). */
 #define KERN_BAND_ROWS(interp) ((interp) == JDT_INTERP_NEAREST ? 2 : 3)
 #define KERN_BAND_COLS 16
 #define KERN_BAND_NARROW 4
@@ -221,7 +223,9 @@ typedef struct kern_rows {
     double *work; /* the AVX-512 kernel's: 2 (n + 7) doubles */
 } kern_rows;
 /* kern_scan of each node of R over [lo[t], hi[t]], into best[t], arg[t]:
- * the same minimum and lowest index as the reference loop.  The AVX-512
+ * the same minimum and lowest index as the reference loop.  Every node
+ * scanned must have q2 > 0 and finite q0, q1 and interval bounds (kind 1
+ * of kern_intervals; with kind NULL, the caller vouches for every node).  The AVX-512
  * kernel takes eight nodes a vector (a lane a node) and, with K->B set,
  * scans only the controls that can beat the cost at P's vertex. */
 void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,

@@ -1,6 +1,8 @@
 /*
- * kernel_avx512.c - kern_scan for x86-64 CPUs with AVX-512F, eight
- * controls a vector, with the argmin fused into the loop.
+ * kernel_avx512.c - the scans for x86-64 CPUs with AVX-512F and
+ * AVX-512DQ: kern_scan (eight controls of one node a vector, the argmin
+ * fused into the loop) and kern_rows (eight nodes a vector, a lane a
+ * node, bounded by the band tables).
  *
  * Invariants (on top of kernel.c's):
  *  - Each lane computes the portable kernel's C expressions with the same

@@ -344,6 +344,7 @@ START_TEST(rows_match_rule)
     static double V[NTH * NW], BB[2 * NTH * NW], tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0;
+    long long inbox_w = 0, surv_w = 0;
     for (round = 0; round < 6000; round++) {
         const int exact = round % 2 == 0;
         kern_grid K;
@@ -396,7 +397,15 @@ START_TEST(rows_match_rule)
         K.tau = tau;
         K.ihu = 1.0 / hu;
         K.hu = hu;
-        K.brows = KERN_BAND_ROWS(K.interp);
+        /* bands of the lookup's own rows or taller (dp.c adds rows for
+         * the successors' theta' span) */
+        K.brows = KERN_BAND_ROWS(K.interp) + (int32_t)urand(0, 4);
+        if (round % 8 == 7) {
+            /* a block of rows all +inf: bounds that read only +inf */
+            const int32_t a = (int32_t)urand(0, NTH), b = a + (int32_t)urand(0, NTH - a);
+            for (u = a * NW; u < b * NW && u < NTH * NW; u++)
+                V[u] = INFINITY;
+        }
         band_min(V, NTH, NW, K.brows, KERN_BAND_COLS, B);
         band_min(V, NTH, NW, K.brows, KERN_BAND_NARROW, Bn);
         K.Vmin = INFINITY;
@@ -473,6 +482,9 @@ START_TEST(rows_match_rule)
                     kern_node nd;
                     double bb;
                     int32_t b;
+                    /* the AVX-512 kernel leaves each node's surviving
+                     * controls [l2, h2] in work (white-box) */
+                    const double l2 = work[t], h2 = work[((n + 7) & ~7) + t];
                     if (R.kind && kind[t] != 1) {
                         ck_assert_msg(best[t] == -7.0 && arg[t] == -7,
                                       "round %d isa %d: node %d of kind %d written",
@@ -492,6 +504,19 @@ START_TEST(rows_match_rule)
                                   "cost %.17g, rule %d %.17g",
                                   round, K.isa, band, t, n, arg[t], best[t], b, bb);
                     checked++;
+                    if (isa == 1 && band == 1) {
+                        /* every control at the minimum cost survives */
+                        double bu;
+                        inbox_w += hi[t] - lo[t] + 1;
+                        surv_w += h2 >= l2 ? h2 - l2 + 1 : 0;
+                        if (b >= 0)
+                            for (u = lo[t]; u <= hi[t]; u++)
+                                if (oracle(&K, V, &nd, u, u, &bu) >= 0 && bu == bb)
+                                    ck_assert_msg(l2 <= u && u <= h2,
+                                                  "round %d node %d: control %d at the "
+                                                  "minimum outside the survivors [%g, %g]",
+                                                  round, t, u, l2, h2);
+                    }
                     if (isa == 1 && band == 1 && b >= 0) {
                         double bu;
                         for (u = b + 1; u <= hi[t]; u++)
@@ -506,11 +531,19 @@ START_TEST(rows_match_rule)
         }
     }
     fprintf(stderr, "kernel: %d row nodes checked, %d with the band bound on "
-                    "AVX-512, %d of them with a tied minimum\n",
-            checked, pruned, ties);
+                    "AVX-512, %d of them with a tied minimum; %.1f%% of the "
+                    "intervals' controls survive the bound\n",
+            checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, 20000);
-    if (kern_isa() == KERN_ISA_AVX512)
+    if (kern_isa() == KERN_ISA_AVX512) {
         ck_assert_int_gt(ties, 1000);
+        /* the bound prunes */
+        ck_assert_msg(surv_w < inbox_w * 7 / 10, "%lld of %lld controls survive",
+                      surv_w, inbox_w);
+    } else {
+        fprintf(stderr, "kernel: no AVX-512 (F and DQ) on this CPU: the "
+                        "lane-a-node kernel and its bound not run\n");
+    }
 }
 END_TEST
 

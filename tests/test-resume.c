@@ -116,11 +116,15 @@ START_TEST(sigkill_and_resume)
             close(fds[0]);
             r.fd = fds[1];
             r.resumed = &got;
-            /* odd rounds with the AVX-512 kernel's chunk pruning (its
-             * window table is rebuilt from the resumed cost-to-go); the
-             * bytes must not change */
-            if (round % 2)
+            /* even rounds with the default kernel (on AVX-512, a lane a
+             * node: its band tables are rebuilt from the resumed
+             * cost-to-go), odd rounds with the node-by-node kernel's chunk
+             * pruning (its window table likewise); the bytes must not
+             * change */
+            if (round % 2) {
+                setenv("JDT_KERNEL", "nodes", 1);
                 setenv("JDT_PRUNE", "1", 1);
+            }
             jdt_solve_options_init(&o);
             o.threads = 1;
             o.resume = 1;
