@@ -100,8 +100,8 @@ def huge(a, solve: str, outdir: Path) -> int:
     """Item 6: theta3 30x finer than the paper's, a policy larger than RAM."""
     import shutil
     nth = a.huge_theta3_n
-    # policy, slab and cost-to-go scratch, the kernel's window table
-    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * 8 + 3 * nth * 101 * 8 + (1 << 26)
+    # policy; scratch: two cost-to-go stages, two slabs, the band tables
+    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * (16 + 4 + 16) + (1 << 26)
     free = shutil.disk_usage(outdir).free
     print(f"huge grid {nth} x 101 x 301: needs {need / 1e9:.1f} GB on disk "
           f"(policy + cost-to-go scratch), {free / 1e9:.1f} GB free", file=sys.stderr)
