@@ -44,7 +44,7 @@ if valgrind.found()
   add_test_setup('valgrind',
     exe_wrapper: [valgrind, '--leak-check=full', '--error-exitcode=3',
                   '--errors-for-leak-kinds=definite'],
-    env: ['CK_FORK=no'],
+    env: ['CK_FORK=no', 'JDT_TEST_QUICK=1'],
     timeout_multiplier: 20)
 endif
 

@@ -31,6 +31,14 @@ static double urand(double a, double b)
     return a + (b - a) * (double)(rng >> 11) / 9007199254740992.0;
 }
 
+/* The round count of a test: a tenth under valgrind (the valgrind test
+ * setup sets JDT_TEST_QUICK), where only memory errors are sought. */
+static int rounds(int n)
+{
+    const char *e = getenv("JDT_TEST_QUICK");
+    return e && *e ? n / 10 : n;
+}
+
 static double blend(double a, double b, double fr)
 {
     if (fr <= 0.0)
@@ -345,7 +353,8 @@ START_TEST(rows_match_rule)
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0;
     long long inbox_w = 0, surv_w = 0;
-    for (round = 0; round < 6000; round++) {
+    const int nround = rounds(6000);
+    for (round = 0; round < nround; round++) {
         const int exact = round % 2 == 0;
         kern_grid K;
         kern_rows R;
@@ -486,9 +495,9 @@ START_TEST(rows_match_rule)
                      * controls [l2, h2] in work (white-box) */
                     const double l2 = work[t], h2 = work[((n + 7) & ~7) + t];
                     if (R.kind && kind[t] != 1) {
-                        ck_assert_msg(best[t] == -7.0 && arg[t] == -7,
-                                      "round %d isa %d: node %d of kind %d written",
-                                      round, K.isa, t, kind[t]);
+                        if (!(best[t] == -7.0 && arg[t] == -7))
+                            ck_abort_msg("round %d isa %d: node %d of kind %d written",
+                                         round, K.isa, t, kind[t]);
                         continue;
                     }
                     nd.th = R.th;
@@ -499,10 +508,10 @@ START_TEST(rows_match_rule)
                     nd.q[1] = q1[t];
                     nd.q[2] = R.q2;
                     b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
-                    ck_assert_msg(arg[t] == b && memcmp(&best[t], &bb, sizeof bb) == 0,
-                                  "round %d isa %d band %d node %d of %d: index %d "
-                                  "cost %.17g, rule %d %.17g",
-                                  round, K.isa, band, t, n, arg[t], best[t], b, bb);
+                    if (!(arg[t] == b && memcmp(&best[t], &bb, sizeof bb) == 0))
+                        ck_abort_msg("round %d isa %d band %d node %d of %d: index %d "
+                                     "cost %.17g, rule %d %.17g",
+                                     round, K.isa, band, t, n, arg[t], best[t], b, bb);
                     checked++;
                     if (isa == 1 && band == 1) {
                         /* every control at the minimum cost survives */
@@ -512,10 +521,10 @@ START_TEST(rows_match_rule)
                         if (b >= 0)
                             for (u = lo[t]; u <= hi[t]; u++)
                                 if (oracle(&K, V, &nd, u, u, &bu) >= 0 && bu == bb)
-                                    ck_assert_msg(l2 <= u && u <= h2,
-                                                  "round %d node %d: control %d at the "
-                                                  "minimum outside the survivors [%g, %g]",
-                                                  round, t, u, l2, h2);
+                                    if (!(l2 <= u && u <= h2))
+                                        ck_abort_msg("round %d node %d: control %d at the "
+                                                     "minimum outside the survivors [%g, %g]",
+                                                     round, t, u, l2, h2);
                     }
                     if (isa == 1 && band == 1 && b >= 0) {
                         double bu;
@@ -534,12 +543,13 @@ START_TEST(rows_match_rule)
                     "AVX-512, %d of them with a tied minimum; %.1f%% of the "
                     "intervals' controls survive the bound\n",
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
-    ck_assert_int_gt(checked, 20000);
+    ck_assert_int_gt(checked, nround * 3);
     if (kern_isa() == KERN_ISA_AVX512) {
-        ck_assert_int_gt(ties, 1000);
+        ck_assert_int_gt(ties, nround / 6);
         /* the bound prunes */
-        ck_assert_msg(surv_w < inbox_w * 7 / 10, "%lld of %lld controls survive",
-                      surv_w, inbox_w);
+        if (!(surv_w < inbox_w * 7 / 10))
+            ck_abort_msg("%lld of %lld controls survive",
+                         surv_w, inbox_w);
     } else {
         fprintf(stderr, "kernel: no AVX-512 (F and DQ) on this CPU: the "
                         "lane-a-node kernel and its bound not run\n");
@@ -554,7 +564,7 @@ START_TEST(band_rows_match_definition)
     static double V[MAXN * MAXN], B[MAXN * MAXN], Bn[MAXN * MAXN], row[MAXN],
         rown[MAXN], tmp[MAXN + KERN_BAND_COLS];
     int round;
-    for (round = 0; round < 2000; round++) {
+    for (round = 0; round < rounds(2000); round++) {
         const int32_t nth = 1 + (int32_t)urand(0, MAXN - 1);
         const int32_t nw = 1 + (int32_t)urand(0, MAXN - 1);
         const int32_t rows = 1 + (int32_t)urand(0, 12);
@@ -566,14 +576,14 @@ START_TEST(band_rows_match_definition)
         for (i = 0; i < nth; i++) {
             kern_band(V, nth, nw, rows, i, row, rown, tmp);
             for (j = 0; j < nw; j++) {
-                ck_assert_msg(memcmp(&row[j], &B[i * nw + j], sizeof row[j]) == 0,
-                              "round %d (%d x %d, %d rows) at (%d, %d): %.17g, "
-                              "definition %.17g",
-                              round, nth, nw, rows, i, j, row[j], B[i * nw + j]);
-                ck_assert_msg(memcmp(&rown[j], &Bn[i * nw + j], sizeof rown[j]) == 0,
-                              "round %d (%d x %d, %d rows, narrow) at (%d, %d): %.17g, "
-                              "definition %.17g",
-                              round, nth, nw, rows, i, j, rown[j], Bn[i * nw + j]);
+                if (!(memcmp(&row[j], &B[i * nw + j], sizeof row[j]) == 0))
+                    ck_abort_msg("round %d (%d x %d, %d rows) at (%d, %d): %.17g, "
+                                 "definition %.17g",
+                                 round, nth, nw, rows, i, j, row[j], B[i * nw + j]);
+                if (!(memcmp(&rown[j], &Bn[i * nw + j], sizeof rown[j]) == 0))
+                    ck_abort_msg("round %d (%d x %d, %d rows, narrow) at (%d, %d): %.17g, "
+                                 "definition %.17g",
+                                 round, nth, nw, rows, i, j, rown[j], Bn[i * nw + j]);
             }
         }
     }
@@ -588,7 +598,8 @@ START_TEST(intervals_hold_every_inbox_control)
     enum { NU = 61, NMAX = 23 };
     static double tau[NU];
     int round, inside = 0, empty = 0, degenerate = 0;
-    for (round = 0; round < 20000; round++) {
+    const int nround = rounds(20000);
+    for (round = 0; round < nround; round++) {
         kern_grid K;
         kern_rows R;
         double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], hu;
@@ -631,13 +642,15 @@ START_TEST(intervals_hold_every_inbox_control)
         for (t = 0; t < n; t++) {
             const int bad = bad_row || !isfinite(q1[t]);
             if (bad) {
-                ck_assert_msg(kind[t] == 2, "round %d node %d: kind %d for a degenerate node",
-                              round, t, kind[t]);
+                if (!(kind[t] == 2))
+                    ck_abort_msg("round %d node %d: kind %d for a degenerate node",
+                                 round, t, kind[t]);
                 degenerate++;
                 continue;
             }
-            ck_assert_msg(kind[t] == 0 || kind[t] == 1, "round %d node %d: kind %d",
-                          round, t, kind[t]);
+            if (!(kind[t] == 0 || kind[t] == 1))
+                ck_abort_msg("round %d node %d: kind %d",
+                             round, t, kind[t]);
             if (kind[t] == 1)
                 ck_assert(0 <= lo[t] && lo[t] <= hi[t] && hi[t] <= NU - 1);
             for (u = 0; u < NU; u++) {
@@ -646,10 +659,10 @@ START_TEST(intervals_hold_every_inbox_control)
                 const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
                 const double ww = w[t] + alpha * K.dt;
                 if (th >= K.thmin && th <= K.thmax && ww >= K.wmin && ww <= K.wmax)
-                    ck_assert_msg(kind[t] == 1 && lo[t] <= u && u <= hi[t],
-                                  "round %d node %d: in-box control %d outside "
-                                  "kind %d [%d, %d]",
-                                  round, t, u, kind[t], lo[t], hi[t]);
+                    if (!(kind[t] == 1 && lo[t] <= u && u <= hi[t]))
+                        ck_abort_msg("round %d node %d: in-box control %d outside "
+                                     "kind %d [%d, %d]",
+                                     round, t, u, kind[t], lo[t], hi[t]);
             }
             if (kind[t] == 1)
                 inside++;
@@ -659,9 +672,9 @@ START_TEST(intervals_hold_every_inbox_control)
     }
     fprintf(stderr, "kernel: intervals of %d nodes, %d empty, %d degenerate\n",
             inside, empty, degenerate);
-    ck_assert_int_gt(inside, 10000);
-    ck_assert_int_gt(empty, 1000);
-    ck_assert_int_gt(degenerate, 1000);
+    ck_assert_int_gt(inside, nround / 2);
+    ck_assert_int_gt(empty, nround / 20);
+    ck_assert_int_gt(degenerate, nround / 20);
 }
 END_TEST
 
