@@ -201,7 +201,7 @@ START_TEST(prune_keeps_exact_ties)
     static double V[NTH * NW], W[NTH * NW], tau[NU], out[NU];
     int round, checked = 0, ties = 0, batched = 0;
     if (kern_isa() != KERN_ISA_AVX512) {
-        fprintf(stderr, "kernel: no AVX-512 on this CPU, pruning not run\n");
+        fprintf(stderr, "kernel: no AVX-512 kernel here (CPU or build), pruning not run\n");
         return;
     }
     for (round = 0; round < 20000; round++) {
@@ -551,7 +551,7 @@ START_TEST(rows_match_rule)
             ck_abort_msg("%lld of %lld controls survive",
                          surv_w, inbox_w);
     } else {
-        fprintf(stderr, "kernel: no AVX-512 (F and DQ) on this CPU: the "
+        fprintf(stderr, "kernel: no AVX-512 kernel here (F and DQ, CPU or build): the "
                         "lane-a-node kernel and its bound not run\n");
     }
 }
