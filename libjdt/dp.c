@@ -789,11 +789,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
              * columns of controls cross (theta' moves dt / 2 for each unit
              * of w'), plus the lookup's own; JDT_BAND_ROWS=N sets it */
             const char *e = getenv("JDT_BAND_ROWS");
+            const int set = e ? atoi(e) : 0;
             const double cross = ceil(12.0 * c.hw * (0.5 * c.dt) / c.hth);
-            c.kg.brows = KERN_BAND_ROWS(p->interp) +
-                         (int32_t)(cross < 30.0 ? cross : 30.0);
-            if (e && atoi(e) > 0 && atoi(e) <= 64)
-                c.kg.brows = atoi(e);
+            c.kg.brows = set > 0 && set <= 64
+                             ? set
+                             : KERN_BAND_ROWS(p->interp) +
+                                   (int32_t)(cross < 30.0 ? cross : 30.0);
         }
         c.kg.W = NULL;
         c.kg.B = c.kg.Bn = NULL;

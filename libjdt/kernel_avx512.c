@@ -153,16 +153,6 @@ TGT INL __m512d cost_nearest(const scan *s, __m512d t, __mmask8 m, int boxed)
     return _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
 }
 
-/* Controls u..min(u+7, hi), nearest node: the costs into the running
- * per-lane minimum. */
-TGT INL void chunk_nearest(const scan *s, int32_t u, __m512d *vmin,
-                           __m512d *vidx, int any)
-{
-    const __mmask8 m = tail(u, s->hi);
-    keep_min(cost_nearest(s, _mm512_maskz_loadu_pd(m, s->tau + u), m, 0),
-             _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin, vidx, any);
-}
-
 /* lookup_blend(r0, r1, f) lane-wise, as selects */
 TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f, const scan *s)
 {
@@ -196,11 +186,19 @@ TGT INL __m512d cost_bilinear(const scan *s, __m512d t, __mmask8 m, int boxed)
     return _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
 }
 
-TGT INL void chunk_bilinear(const scan *s, int32_t u, __m512d *vmin,
-                            __m512d *vidx, int any)
+/* The costs of controls t in either lookup (nearest is a constant at
+ * every call, so each loop gets its own lookup inlined). */
+TGT INL __m512d cost_of(const scan *s, __m512d t, __mmask8 m, int nearest, int boxed)
+{
+    return nearest ? cost_nearest(s, t, m, boxed) : cost_bilinear(s, t, m, boxed);
+}
+
+/* Controls u..min(u+7, hi): the costs into the running per-lane minimum. */
+TGT INL void chunk(const scan *s, int32_t u, int nearest, __m512d *vmin,
+                   __m512d *vidx, int any)
 {
     const __mmask8 m = tail(u, s->hi);
-    keep_min(cost_bilinear(s, _mm512_maskz_loadu_pd(m, s->tau + u), m, 0),
+    keep_min(cost_of(s, _mm512_maskz_loadu_pd(m, s->tau + u), m, nearest, 0),
              _mm512_add_pd(_mm512_set1_pd((double)u), s->iota), vmin, vidx, any);
 }
 
@@ -315,15 +313,6 @@ TGT INL void scan_init(const kern_grid *K, const double *V,
     s->hi = hi;
 }
 
-TGT INL void chunk(const kern_grid *K, const scan *s, int32_t u,
-                   __m512d *vmin, __m512d *vidx, int any)
-{
-    if (K->interp == JDT_INTERP_NEAREST)
-        chunk_nearest(s, u, vmin, vidx, any);
-    else
-        chunk_bilinear(s, u, vmin, vidx, any);
-}
-
 /* First part of a scan of [lo, hi]: without pruning (no table, P not
  * convex, few chunks, or more than 32) every chunk in order, returning 0;
  * with it the vertex chunk, returning the mask of the other chunks that
@@ -342,10 +331,10 @@ TGT INL uint32_t scan_start(const kern_grid *K, const scan *s,
         K->nth < KERN_WIN(K->interp) || K->nw < KERN_WIN(K->interp)) {
         if (K->interp == JDT_INTERP_NEAREST)
             for (u = lo; u <= hi; u += 8)
-                chunk_nearest(s, u, &lmin, &lidx, 0);
+                chunk(s, u, 1, &lmin, &lidx, 0);
         else
             for (u = lo; u <= hi; u += 8)
-                chunk_bilinear(s, u, &lmin, &lidx, 0);
+                chunk(s, u, 0, &lmin, &lidx, 0);
         *vmin = lmin;
         *vidx = lidx;
         return 0;
@@ -359,7 +348,7 @@ TGT INL uint32_t scan_start(const kern_grid *K, const scan *s,
                                                 : (int32_t)((uv - (double)lo) / 8.0);
         int32_t c0;
         double b;
-        chunk(K, s, lo + 8 * cv, &lmin, &lidx, 1);
+        chunk(s, lo + 8 * cv, K->interp == JDT_INTERP_NEAREST, &lmin, &lidx, 1);
         b = _mm512_reduce_min_pd(lmin);
         for (c0 = 0; c0 < nch; c0 += 8)
             m |= (uint32_t)survivors(K, s, lo, c0, nch, av, b) << c0;
@@ -377,7 +366,7 @@ TGT INL int32_t scan_finish(const kern_grid *K, const scan *s, int32_t lo,
     while (m) {
         const int32_t l = (int32_t)__builtin_ctz(m);
         m &= m - 1u;
-        chunk(K, s, lo + 8 * l, &vmin, &vidx, 1);
+        chunk(s, lo + 8 * l, K->interp == JDT_INTERP_NEAREST, &vmin, &vidx, 1);
     }
     return reduce(vmin, vidx, best);
 }
@@ -419,12 +408,6 @@ TGT void kern_scan_batch_avx512(const kern_grid *K, const double *V,
     }
 }
 /* ---- kern_rows: a lane a node ---- */
-
-TGT INL __m512d cost_at(const kern_grid *K, const scan *s, __m512d t, __mmask8 m)
-{
-    return K->interp == JDT_INTERP_NEAREST ? cost_nearest(s, t, m, 0)
-                                           : cost_bilinear(s, t, m, 0);
-}
 
 /* tau3 of controls u (integral doubles): K->tau[u], bit for bit (dp.c
  * and the tests build the table as tau[0] + u step). */
@@ -472,7 +455,6 @@ TGT INL __m512d band_low(const kern_grid *K, const scan *s, __mmask8 valid,
     const __mmask8 ok = (__mmask8)(valid & ~_mm256_movemask_ps(_mm256_castsi256_ps(
                                                 _mm256_or_si256(rbad, wide))));
     const __mmask8 nar = (__mmask8)(ok & _mm256_movemask_ps(_mm256_castsi256_ps(narrow)));
-    const __mmask8 mid = (__mmask8)(ok & ~nar);
     const __m512d vmin = _mm512_set1_pd(K->Vmin);
     /* Bn follows B in one table (kern_grid.Bn = B + nodes): the narrow
      * lanes read it with their index offset by Bn - B */
@@ -484,7 +466,6 @@ TGT INL __m512d band_low(const kern_grid *K, const scan *s, __mmask8 valid,
         _mm512_cvtepi32_epi64(_mm256_add_epi32(row, _mm256_max_epi32(_mm256_sub_epi32(j1, w), zero))), off);
     const __m512d b1 = _mm512_mask_i64gather_pd(vmin, ok, o1, K->B, 8);
     const __m512d b2 = _mm512_mask_i64gather_pd(vmin, ok, o2, K->B, 8);
-    (void)mid;
     return _mm512_min_pd(b1, b2);
 }
 
@@ -510,8 +491,8 @@ TGT INL __m512d alpha_end(const scan *s, const kern_rows *R, __m512d av,
 /* The half-width in alpha around P's vertex av of the controls that can
  * still beat b0 when V >= Vlow on their successors: dt P + Vlow <= b0,
  * with node_fast's margins; 0 where Vlow is +inf. */
-TGT INL __m512d half_width(const scan *s, __m512d av, __m512d Pv, __m512d A,
-                           __m512d b0, __m512d Vlow)
+TGT INL __m512d half_width(const scan *s, __m512d Pv, __m512d A, __m512d b0,
+                           __m512d Vlow)
 {
     const bcast *c = &s->c;
     const __m512d eps = _mm512_set1_pd(1e-12);
@@ -527,7 +508,6 @@ TGT INL __m512d half_width(const scan *s, __m512d av, __m512d Pv, __m512d A,
     const __m512d d = _mm512_mul_pd(_mm512_sub_pd(Pmax, Pv), s->iq2);
     /* max(0, NaN) is NaN, which keeps that side's end at lo or hi */
     const __m512d half = _mm512_sqrt_pd(_mm512_max_pd(s->zero, d));
-    (void)av;
     /* every successor on that side reads +inf: none of its costs is finite */
     return _mm512_mask_mov_pd(half, _mm512_cmp_pd_mask(Vlow, s->inf, _CMP_EQ_OQ), s->zero);
 }
@@ -545,19 +525,18 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
                         __m512d u0, __m512d b0, __m512d *l2, __m512d *h2)
 {
     const int nearest = K->interp == JDT_INTERP_NEAREST;
-    __m512d af, am, al, A, Pv, VL, VR, lo2, hi2;
+    __m512d af, al, A, Pv, VL, VR, lo2, hi2;
     __m256i i_f, j_f, i_m, j_m, i_l, j_l;
     af = succ_index(s, tau_of(s, lod), nearest, &i_f, &j_f);
-    am = succ_index(s, tau_of(s, u0), nearest, &i_m, &j_m);
+    (void)succ_index(s, tau_of(s, u0), nearest, &i_m, &j_m);
     al = succ_index(s, tau_of(s, hid), nearest, &i_l, &j_l);
-    (void)am;
     VL = band_low(K, s, valid, nearest, i_f, j_f, i_m, j_m);
     VR = band_low(K, s, valid, nearest, i_m, j_m, i_l, j_l);
     A = _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av));
     Pv = crit(av, &s->c);
     /* NaN (an operand of min/max's first place) gives the second */
-    lo2 = _mm512_max_pd(alpha_end(s, R, av, half_width(s, av, Pv, A, b0, VL), -1), lod);
-    hi2 = _mm512_min_pd(alpha_end(s, R, av, half_width(s, av, Pv, A, b0, VR), 1), hid);
+    lo2 = _mm512_max_pd(alpha_end(s, R, av, half_width(s, Pv, A, b0, VL), -1), lod);
+    hi2 = _mm512_min_pd(alpha_end(s, R, av, half_width(s, Pv, A, b0, VR), 1), hid);
     lo2 = _mm512_min_pd(lo2, u0);
     hi2 = _mm512_max_pd(hi2, u0);
     {
@@ -588,10 +567,8 @@ TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
     int32_t k;
     __mmask8 lt;
     for (k = klo; k + 1 <= khi; k += 2) {
-        const __m512d ca = nearest ? cost_nearest(s, _mm512_set1_pd(s->tau[k]), live, boxed)
-                                   : cost_bilinear(s, _mm512_set1_pd(s->tau[k]), live, boxed);
-        const __m512d cb = nearest ? cost_nearest(s, _mm512_set1_pd(s->tau[k + 1]), live, boxed)
-                                   : cost_bilinear(s, _mm512_set1_pd(s->tau[k + 1]), live, boxed);
+        const __m512d ca = cost_of(s, _mm512_set1_pd(s->tau[k]), live, nearest, boxed);
+        const __m512d cb = cost_of(s, _mm512_set1_pd(s->tau[k + 1]), live, nearest, boxed);
         const __mmask8 la = _mm512_cmp_pd_mask(ca, amin, _CMP_LT_OQ);
         const __mmask8 lb = _mm512_cmp_pd_mask(cb, bmin, _CMP_LT_OQ);
         amin = _mm512_mask_mov_pd(amin, la, ca);
@@ -601,8 +578,7 @@ TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
         kd = _mm512_add_pd(kd, two);
     }
     if (k <= khi) {
-        const __m512d ca = nearest ? cost_nearest(s, _mm512_set1_pd(s->tau[k]), live, boxed)
-                                   : cost_bilinear(s, _mm512_set1_pd(s->tau[k]), live, boxed);
+        const __m512d ca = cost_of(s, _mm512_set1_pd(s->tau[k]), live, nearest, boxed);
         const __mmask8 la = _mm512_cmp_pd_mask(ca, amin, _CMP_LT_OQ);
         amin = _mm512_mask_mov_pd(amin, la, ca);
         aidx = _mm512_mask_mov_pd(aidx, la, kd);
@@ -673,7 +649,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
                                _mm512_set1_pd(K->ihu));
             u0 = _mm512_roundscale_pd(u0, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
             u0 = _mm512_max_pd(_mm512_min_pd(u0, hid), lod);
-            b0 = cost_at(K, &s, tau_of(&s, u0), valid);
+            b0 = cost_of(&s, tau_of(&s, u0), valid, K->interp == JDT_INTERP_NEAREST, 0);
             rows_bound(K, &s, R, valid, lod, hid, av, u0, b0, &l2, &h2);
         } else {
             l2 = lod;
