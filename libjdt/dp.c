@@ -664,7 +664,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
     }
     c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
     /* With AVX-512 the default is kern_rows_scan (a lane a node) with its
-     * band bound; JDT_PRUNE=0 drops the bound.  JDT_KERNEL=nodes takes the
+     * band bound and, for nearest, the run search; JDT_PRUNE=0 drops every
+     * bound.  JDT_KERNEL=nodes takes the
      * node-by-node chunk kernel instead (the previous default, kept for
      * tests and the benchmark), whose chunk pruning is on for bilinear and
      * off for nearest (its chunks cost less than the bound there; README
@@ -676,9 +677,15 @@ int jdt_solve(const jdt_problem *p, const char *path,
         const int want = e && strcmp(e, "1") == 0 ? 1
                          : e && strcmp(e, "0") == 0 ? 0
                                                     : p->interp == JDT_INTERP_BILINEAR;
+        const int nobound = e && strcmp(e, "0") == 0;
         c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                  !(k && strcmp(k, "nodes") == 0);
-        c.band = c.rows && !(e && strcmp(e, "0") == 0);
+        /* nearest: the run search over the band bound's survivors, in the
+         * rows where it applies; JDT_KERNEL=band leaves it out,
+         * JDT_KERNEL=runs the band bound */
+        c.kg.runs = c.rows && !nobound && p->interp == JDT_INTERP_NEAREST &&
+                    !(k && strcmp(k, "band") == 0);
+        c.band = c.rows && !nobound && !(c.kg.runs && k && strcmp(k, "runs") == 0);
         c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }

@@ -165,6 +165,9 @@ typedef struct kern_grid {
     int32_t brows;         /* rows of a band of B and Bn */
     double hu;             /* tau3 step: tau[u] == tau[0] + u * hu */
     int32_t nu;            /* controls */
+    /* kern_rows takes the run search (nearest lookup, AVX-512 kernel)
+     * where it applies, else the band bound (B set) or no bound */
+    int runs;
 } kern_grid;
 
 /* The bands of kern_grid.B: the rows that the successors of a side of a

@@ -24,6 +24,8 @@
 
 #if defined(JDT_HAVE_AVX512_KERNEL)
 #include <immintrin.h>
+#include <string.h>
+
 
 #define TGT __attribute__((target("avx512f,avx512dq,avx2")))
 /* the scan's pieces are inlined into each entry point, so that the node's
@@ -554,6 +556,267 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
     *h2 = hi2;
 }
 
+/* ---- kern_rows with K->runs: the run search (nearest lookup) ----
+ *
+ * Along a node's controls x the successor's positions (in nodes) are
+ * affine, pos_w(x) = Aw + Bw x and pos_t(x) = At + Bt x (real arithmetic
+ * on the lanes' inputs), so its nearest node changes only where a
+ * position crosses a half-integer: the controls split into runs that each
+ * read one node of V_{k+1}.  The lanes' own positions differ from the
+ * real ones by far less than eps (a control's 1e-9 or more), so a run is
+ * widened by eps on each side and rounded outwards: every control lies in
+ * the range of the run its lookup reads (where two crossings fall within
+ * 2 eps, the short run between them may read either corner node: it
+ * takes the lesser).
+ *  1. The runs, in increasing x (both axes' crossings merged), each with
+ *     the bound LB = dt P at the control of its range nearest P's vertex
+ *     + its node's V (P is convex: no control of the range costs less).
+ *  2. The exact cost `best` at a control of the box inside the run of the
+ *     least bound (P's vertex clamped into it): an upper bound of the
+ *     node's minimum.
+ *  3. Every control that can reach or tie the minimum lies in a run whose
+ *     LB is <= best (with margins far above the rounding of LB and of the
+ *     lanes' costs): the hull of those runs, narrowed to the controls where
+ *     dt P + (the least V of those runs) <= best, is what the scan takes. */
+
+/* The runs a lane group keeps for the second pass (at most RUNS_MAX:
+ * runs_setup asks for runs of two controls or more). */
+#define RUNS_MAX 64
+typedef struct runs_run {
+    __m512d lb, fs, cb, v;
+} runs_run;
+
+/* A row's constants for the run search: the positions' slopes per
+ * control (the sign of 1/a1, sg) and their reciprocals; ok = 0 where it
+ * does not apply (runs shorter than two controls). */
+typedef struct runs_row {
+    double bw, bt, ibw, ibt, mw, mt, sg;
+    int32_t cap; /* runs a lane can have over [lo - 1, hi + 1] */
+    int ok;
+} runs_row;
+
+static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
+{
+    const double a = K->hu * R->inv_a1;
+    const double wabs = fabs(K->wmin) > fabs(K->wmax) ? fabs(K->wmin) : fabs(K->wmax);
+    r->bw = K->dt * a * K->ihw;
+    r->bt = K->half_dt2 * a * K->ihth;
+    r->sg = R->inv_a1 > 0.0 ? 1.0 : -1.0;
+    r->ok = r->bw != 0.0 && r->bt != 0.0 && fabs(r->bw) + fabs(r->bt) <= 0.5 &&
+            isfinite(r->bw + r->bt) &&
+            (double)(K->nu + 1) * (fabs(r->bw) + fabs(r->bt)) + 6.0 <= (double)RUNS_MAX;
+    r->cap = r->ok ? (int32_t)((double)(K->nu + 1) * (fabs(r->bw) + fabs(r->bt))) + 6 : 0;
+    r->ibw = 1.0 / r->bw;
+    r->ibt = 1.0 / r->bt;
+    /* the magnitudes (in nodes) that a position's rounding scales with */
+    r->mw = 3.0 * (fabs(K->wmin) + fabs(K->wmax)) * K->ihw + (double)K->nw;
+    r->mt = (3.0 * (fabs(K->thmin) + fabs(K->thmax)) + 2.0 * wabs * K->dt) * K->ihth +
+            (double)K->nth;
+}
+
+TGT INL __m512d rfloor(__m512d x)
+{
+    return _mm512_roundscale_pd(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+}
+
+TGT INL __m512d rceil(__m512d x)
+{
+    return _mm512_roundscale_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
+}
+
+/* V_{k+1} at nodes (i, j) (integral doubles), +inf off the grid. */
+TGT INL __m512d runs_node(const scan *s, __mmask8 m,
+                          __m512d i, __m512d j)
+{
+    m = _mm512_mask_cmp_pd_mask(m, i, s->zero, _CMP_GE_OQ);
+    m = _mm512_mask_cmp_pd_mask(m, j, s->zero, _CMP_GE_OQ);
+    /* nearest: ilimd, jlimd are n - 1 */
+    m = _mm512_mask_cmp_pd_mask(m, i, s->ilimd, _CMP_LE_OQ);
+    m = _mm512_mask_cmp_pd_mask(m, j, s->jlimd, _CMP_LE_OQ);
+    return _mm512_mask_i64gather_pd(
+        s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), s->V, 8);
+}
+
+/* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
+ * their controls [lod, hid]. */
+TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
+                        __mmask8 valid, __m512d lod, __m512d hid, __m512d *l2,
+                        __m512d *h2)
+{
+    const bcast *c = &s->c;
+    const __m512d one = s->one, inf = s->inf, ninf = _mm512_set1_pd(-INFINITY);
+    const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
+    const __m512d iBw = _mm512_set1_pd(rr->ibw), iBt = _mm512_set1_pd(rr->ibt);
+    /* crossings are |1/B| controls apart; the node index moves by sg */
+    const __m512d gw = _mm512_set1_pd(fabs(rr->ibw)), gt = _mm512_set1_pd(fabs(rr->ibt));
+    const __m512d sg = _mm512_set1_pd(rr->sg), hs = _mm512_set1_pd(0.5 * rr->sg);
+    const __m512d alpha0 = _mm512_mul_pd(_mm512_sub_pd(s->tau0, c->a0), c->ia1);
+    const __m512d Aw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(c->w, _mm512_mul_pd(c->dt, alpha0)),
+                                                   c->wmin), s->ihw);
+    const __m512d At = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(c->thw, _mm512_mul_pd(c->h2, alpha0)),
+                                                   c->thmin), s->ihth);
+    /* eps, in controls: 1e-11 of the magnitudes that the positions round
+     * with (some 10^4 times their rounding) */
+    const __m512d eps = _mm512_add_pd(
+        _mm512_mul_pd(_mm512_set1_pd(1e-11),
+                      _mm512_add_pd(_mm512_add_pd(
+                                        _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(rr->mw), _mm512_abs_pd(Aw)), gw),
+                                        _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(rr->mt), _mm512_abs_pd(At)), gt)),
+                                    _mm512_set1_pd((double)K->nu))),
+        _mm512_set1_pd(1e-9));
+    const __m512d eps2 = _mm512_add_pd(eps, eps);
+    /* the controls surely in the box: positions in [0, n - 1] */
+    const __m512d xw0 = _mm512_mul_pd(_mm512_sub_pd(s->zero, Aw), iBw);
+    const __m512d xw1 = _mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd((double)(K->nw - 1)), Aw), iBw);
+    const __m512d xt0 = _mm512_mul_pd(_mm512_sub_pd(s->zero, At), iBt);
+    const __m512d xt1 = _mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd((double)(K->nth - 1)), At), iBt);
+    const __m512d ilo = rceil(_mm512_add_pd(
+        _mm512_max_pd(_mm512_min_pd(xw0, xw1), _mm512_min_pd(xt0, xt1)), eps));
+    const __m512d ihi = rfloor(_mm512_sub_pd(
+        _mm512_min_pd(_mm512_max_pd(xw0, xw1), _mm512_max_pd(xt0, xt1)), eps));
+    /* P's vertex: alpha av, control uv (real) and ru (nearest); over
+     * controls x, dt P = dv + dc (x - uv)^2 */
+    const __m512d av = _mm512_mul_pd(_mm512_sub_pd(s->zero, c->q1),
+                                     _mm512_mul_pd(_mm512_set1_pd(0.5), s->iq2));
+    const __m512d uv = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(av, s->a1), c->a0),
+                                                   s->tau0), _mm512_set1_pd(K->ihu));
+    const __m512d ru = _mm512_roundscale_pd(uv, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    const __m512d Pv = crit(av, c);
+    const __m512d dv = _mm512_mul_pd(c->dt, Pv);
+    const __m512d a1c = _mm512_mul_pd(s->hu, c->ia1);
+    const __m512d dc = _mm512_mul_pd(_mm512_mul_pd(c->dt, c->q2), _mm512_mul_pd(a1c, a1c));
+    __m512d th2, w2;
+    const __m512d af = step(tau_of(s, lod), c, &th2, &w2), al = step(tau_of(s, hid), c, &th2, &w2);
+    const __m512d A = _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)),
+                                    _mm512_abs_pd(av));
+    /* rounding of the costs, far inside: 1e-12 of their terms */
+    const __m512d tM = _mm512_mul_pd(
+        _mm512_set1_pd(1e-12),
+        _mm512_mul_pd(c->dt, _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(c->q0),
+                                                         _mm512_mul_pd(_mm512_abs_pd(c->q1), A)),
+                                           _mm512_mul_pd(c->q2, _mm512_mul_pd(A, A)))));
+    const __m512d rel = _mm512_set1_pd(4e-12);
+    /* lanes the search can take: finite constants, eps well under a control */
+    const __mmask8 ok = (__mmask8)(valid &
+        _mm512_cmp_pd_mask(eps, _mm512_set1_pd(0.25), _CMP_LT_OQ) &
+        _mm512_cmp_pd_mask(_mm512_sub_pd(uv, uv), s->zero, _CMP_EQ_OQ) &
+        _mm512_cmp_pd_mask(_mm512_sub_pd(tM, tM), s->zero, _CMP_EQ_OQ));
+    /* from control lo - 1 to hi + 1, so that the nodes of lo and hi are
+     * among the runs */
+    const __m512d x0 = _mm512_sub_pd(lod, one), x1 = _mm512_add_pd(hid, one);
+    __m512d jd = rfloor(_mm512_add_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, x0)), s->half));
+    __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), s->half));
+    __m512d nbw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(jd, hs), Aw), iBw);
+    __m512d nbt = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(id, hs), At), iBt);
+    __m512d s0 = x0, fs = rfloor(_mm512_sub_pd(x0, eps));
+    __m512d Lmin = inf, xm, mfs = lod, mcb = hid, hl = inf, hh = ninf, Vh = inf;
+    __mmask8 act = ok, lastw = 0;
+    int32_t it, r, cap;
+    /* the runs' bounds, V and ranges, kept for the second pass */
+    runs_run run[RUNS_MAX];
+    cap = ok ? rr->cap : 0;
+    /* pass 1: the runs in increasing control order, and the least bound */
+    for (it = 0; act && it < cap; it++) {
+        const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
+        const __mmask8 mw = _mm512_cmp_pd_mask(nbw, nbt, _CMP_LE_OQ);
+        const __m512d fa = rfloor(_mm512_sub_pd(e, eps)), cb = rceil(_mm512_add_pd(e, eps));
+        __m512d Vr = runs_node(s, act, id, jd);
+        __m512d xl, d, LB;
+        {
+            /* a run shorter than 2 eps after a crossing: the corner node
+             * of the other order too */
+            const __mmask8 tiny = (__mmask8)(act & (it ? 0xff : 0) &
+                                             _mm512_cmp_pd_mask(_mm512_sub_pd(e, s0), eps2, _CMP_LT_OQ));
+            if (tiny) {
+                const __m512d di = _mm512_mask_blend_pd(lastw, _mm512_sub_pd(s->zero, sg), sg);
+                const __m512d ai = _mm512_add_pd(id, di), aj = _mm512_sub_pd(jd, di);
+                Vr = _mm512_mask_min_pd(Vr, tiny, Vr, runs_node(s, tiny, ai, aj));
+            }
+        }
+        /* the bound over the run's outward range [fs, cb] */
+        xl = _mm512_min_pd(_mm512_max_pd(ru, fs), cb);
+        d = _mm512_sub_pd(xl, uv);
+        LB = _mm512_add_pd(_mm512_add_pd(dv, _mm512_mul_pd(dc, _mm512_mul_pd(d, d))), Vr);
+        LB = _mm512_mask_mov_pd(inf, act, LB);
+        Lmin = _mm512_min_pd(Lmin, LB);
+        run[it].lb = LB;
+        run[it].fs = fs;
+        run[it].cb = cb;
+        run[it].v = Vr;
+        /* the next run */
+        nbw = _mm512_mask_add_pd(nbw, mw, nbw, gw);
+        jd = _mm512_mask_add_pd(jd, mw, jd, sg);
+        nbt = _mm512_mask_add_pd(nbt, (__mmask8)~mw, nbt, gt);
+        id = _mm512_mask_add_pd(id, (__mmask8)~mw, id, sg);
+        lastw = mw;
+        s0 = e;
+        fs = fa;
+        act = _mm512_mask_cmp_pd_mask(act, e, x1, _CMP_LT_OQ);
+    }
+    {
+        /* the (first) run of the least bound */
+        __mmask8 found = 0;
+        for (r = 0; r < it; r++) {
+            const __mmask8 at = (__mmask8)(_mm512_cmp_pd_mask(run[r].lb, Lmin, _CMP_EQ_OQ) & ~found);
+            mfs = _mm512_mask_mov_pd(mfs, at, run[r].fs);
+            mcb = _mm512_mask_mov_pd(mcb, at, run[r].cb);
+            found |= at;
+        }
+        /* inside that run: P's vertex clamped to [fs + 1, cb - 1] */
+        xm = _mm512_min_pd(_mm512_max_pd(ru, _mm512_add_pd(mfs, one)), _mm512_sub_pd(mcb, one));
+    }
+    {
+        /* lanes the search finished */
+        const __mmask8 done = (__mmask8)(ok & ~act);
+        /* the exact cost at a control in the box, near the least bound:
+         * every control that can reach or tie the minimum lies in a run
+         * whose bound is at most that cost (with margins) */
+        const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
+        const __m512d cst = _mm512_min_pd(_mm512_max_pd(xm, blo), bhi);
+        const __mmask8 have = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_LT_OQ) &
+                                         _mm512_cmp_pd_mask(blo, bhi, _CMP_LE_OQ));
+        const __m512d best = cost_of(s, tau_of(s, cst), have, 1, 0);
+        const __mmask8 good = _mm512_mask_cmp_pd_mask(have, best, inf, _CMP_LT_OQ);
+        const __m512d thr = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
+        /* no bound is finite: every control reads +inf */
+        const __mmask8 dead = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_EQ_OQ));
+        __m512d lo2, hi2;
+        /* pass 2: the hull of the runs whose bound is <= thr, and the least
+         * V they read */
+        for (r = 0; r < it; r++) {
+            const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr, _CMP_LE_OQ);
+            hl = _mm512_mask_min_pd(hl, inc, hl, run[r].fs);
+            hh = _mm512_mask_max_pd(hh, inc, hh, run[r].cb);
+            Vh = _mm512_mask_min_pd(Vh, inc, Vh, run[r].v);
+        }
+        {
+            /* dt P + Vh <= thr within the hull: dc (x - uv)^2 <= rhs, with
+             * margins for the rounding of dv, dc and uv (where dc is 0,
+             * or rhs not finite, the hull alone) */
+            const __m512d rhs = _mm512_add_pd(
+                _mm512_sub_pd(_mm512_sub_pd(thr, Vh), dv),
+                _mm512_mul_pd(_mm512_set1_pd(1e-12), _mm512_add_pd(_mm512_abs_pd(Vh), _mm512_abs_pd(dv))));
+            const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_div_pd(rhs, dc), s->zero));
+            const __m512d del = _mm512_add_pd(
+                _mm512_mul_pd(_mm512_set1_pd(1e-9),
+                              _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(uv)), rho)), eps);
+            const __mmask8 fin = _mm512_cmp_pd_mask(_mm512_sub_pd(rho, rho), s->zero, _CMP_EQ_OQ);
+            lo2 = _mm512_mask_mov_pd(lod, fin, rceil(_mm512_sub_pd(_mm512_sub_pd(uv, rho), del)));
+            hi2 = _mm512_mask_mov_pd(hid, fin, rfloor(_mm512_add_pd(_mm512_add_pd(uv, rho), del)));
+        }
+        lo2 = _mm512_max_pd(_mm512_max_pd(lo2, hl), lod);
+        hi2 = _mm512_min_pd(_mm512_min_pd(hi2, hh), hid);
+        lo2 = _mm512_min_pd(lo2, cst);
+        hi2 = _mm512_max_pd(hi2, cst);
+        lo2 = _mm512_mask_mov_pd(lod, good, lo2);
+        hi2 = _mm512_mask_mov_pd(hid, good, hi2);
+        lo2 = _mm512_mask_mov_pd(lo2, dead, one);
+        hi2 = _mm512_mask_mov_pd(hi2, dead, s->zero);
+        *l2 = lo2;
+        *h2 = hi2;
+    }
+}
+
 /* Controls klo..khi in increasing order for the lanes in live: the strict
  * < keeps the first of equal costs. */
 TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
@@ -584,6 +847,47 @@ TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
         aidx = _mm512_mask_mov_pd(aidx, la, kd);
     }
     /* b wins where lower, or equal with a lower index (a's -1: none) */
+    lt = _mm512_cmp_pd_mask(bmin, amin, _CMP_LT_OQ) |
+         (_mm512_cmp_pd_mask(bmin, amin, _CMP_EQ_OQ) &
+          _mm512_cmp_pd_mask(bidx, aidx, _CMP_LT_OQ) &
+          _mm512_cmp_pd_mask(bidx, s->zero, _CMP_GE_OQ));
+    *vmin = _mm512_mask_mov_pd(amin, lt, bmin);
+    *vidx = _mm512_mask_mov_pd(aidx, lt, bidx);
+}
+
+/* Each lane in live its own controls l2..h2 (integral doubles), in
+ * increasing order: the strict < keeps the first of equal costs.  Two
+ * running minima (even and odd steps), merged as in rows_loop. */
+TGT INL void lanes_loop(const scan *s, __mmask8 live, __m512d l2, __m512d h2,
+                        int32_t steps, int nearest, int boxed, __m512d *vmin,
+                        __m512d *vidx)
+{
+    __m512d amin = *vmin, aidx = *vidx, bmin = s->inf, bidx = _mm512_set1_pd(-1.0);
+    __m512d u = l2;
+    const __m512d one = s->one;
+    int32_t k;
+    __mmask8 lt;
+    for (k = 0; k + 1 < steps; k += 2) {
+        const __m512d u1 = _mm512_add_pd(u, one);
+        const __mmask8 ma = _mm512_mask_cmp_pd_mask(live, u, h2, _CMP_LE_OQ);
+        const __mmask8 mb = _mm512_mask_cmp_pd_mask(live, u1, h2, _CMP_LE_OQ);
+        const __m512d ca = cost_of(s, tau_of(s, u), ma, nearest, boxed);
+        const __m512d cb = cost_of(s, tau_of(s, u1), mb, nearest, boxed);
+        const __mmask8 la = _mm512_cmp_pd_mask(ca, amin, _CMP_LT_OQ);
+        const __mmask8 lb = _mm512_cmp_pd_mask(cb, bmin, _CMP_LT_OQ);
+        amin = _mm512_mask_mov_pd(amin, la, ca);
+        aidx = _mm512_mask_mov_pd(aidx, la, u);
+        bmin = _mm512_mask_mov_pd(bmin, lb, cb);
+        bidx = _mm512_mask_mov_pd(bidx, lb, u1);
+        u = _mm512_add_pd(u1, one);
+    }
+    if (k < steps) {
+        const __mmask8 ma = _mm512_mask_cmp_pd_mask(live, u, h2, _CMP_LE_OQ);
+        const __m512d ca = cost_of(s, tau_of(s, u), ma, nearest, boxed);
+        const __mmask8 la = _mm512_cmp_pd_mask(ca, amin, _CMP_LT_OQ);
+        amin = _mm512_mask_mov_pd(amin, la, ca);
+        aidx = _mm512_mask_mov_pd(aidx, la, u);
+    }
     lt = _mm512_cmp_pd_mask(bmin, amin, _CMP_LT_OQ) |
          (_mm512_cmp_pd_mask(bmin, amin, _CMP_EQ_OQ) &
           _mm512_cmp_pd_mask(bidx, aidx, _CMP_LT_OQ) &
@@ -628,6 +932,8 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     int32_t t0;
     const __m512d th = _mm512_set1_pd(R->th);
     double *const wl = R->work, *const wh = R->work + ((R->n + 7) & ~7);
+    runs_row rr;
+    memset(&rr, 0, sizeof rr);
     scan_grid(K, V, &s);
     s.c.ia1 = _mm512_set1_pd(R->inv_a1);
     s.c.q2 = _mm512_set1_pd(R->q2);
@@ -636,11 +942,15 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     s.a1 = _mm512_set1_pd(1.0 / R->inv_a1);
     s.tau0 = _mm512_set1_pd(K->tau[0]);
     s.hu = _mm512_set1_pd(K->hu);
+    if (K->runs && K->interp == JDT_INTERP_NEAREST)
+        runs_setup(K, R, &rr);
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         __m512d lod, hid, av, u0, b0, l2, h2;
         rows_load(R, t0, valid, th, &s, &lod, &hid);
-        if (K->B) {
+        if (K->runs && rr.ok && !K->B) {
+            runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2);
+        } else if (K->B) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
             av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
                                _mm512_mul_pd(_mm512_set1_pd(0.5), s.iq2));
@@ -651,6 +961,14 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             u0 = _mm512_max_pd(_mm512_min_pd(u0, hid), lod);
             b0 = cost_of(&s, tau_of(&s, u0), valid, K->interp == JDT_INTERP_NEAREST, 0);
             rows_bound(K, &s, R, valid, lod, hid, av, u0, b0, &l2, &h2);
+            if (K->runs && rr.ok) {
+                /* the run search over the band bound's survivors */
+                const __mmask8 some = _mm512_mask_cmp_pd_mask(valid, l2, h2, _CMP_LE_OQ);
+                __m512d l3, h3;
+                runs_bound(K, &s, &rr, some, l2, h2, &l3, &h3);
+                l2 = _mm512_mask_mov_pd(l2, some, l3);
+                h2 = _mm512_mask_mov_pd(h2, some, h3);
+            }
         } else {
             l2 = lod;
             h2 = hid;
@@ -672,6 +990,26 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             __m512d P, x, y;
             __mmask8 boxed;
             rows_load(R, t0, valid, th, &s, &lod, &hid);
+            {
+                /* lanes far apart (the run search leaves a few controls a
+                 * lane): each lane its own controls */
+                const int32_t steps = 1 + (int32_t)_mm512_mask_reduce_max_pd(live, _mm512_sub_pd(h2, l2));
+                if (steps < khi - klo + 1) {
+                    boxed = lanes(tau_of(&s, l2), live, &s.c, &P, &x, &y, 0);
+                    boxed &= lanes(tau_of(&s, h2), live, &s.c, &P, &x, &y, 0);
+                    if (boxed == live) {
+                        if (K->interp == JDT_INTERP_NEAREST)
+                            lanes_loop(&s, live, l2, h2, steps, 1, 1, &vmin, &vidx);
+                        else
+                            lanes_loop(&s, live, l2, h2, steps, 0, 1, &vmin, &vidx);
+                    } else if (K->interp == JDT_INTERP_NEAREST) {
+                        lanes_loop(&s, live, l2, h2, steps, 1, 0, &vmin, &vidx);
+                    } else {
+                        lanes_loop(&s, live, l2, h2, steps, 0, 0, &vmin, &vidx);
+                    }
+                    goto store;
+                }
+            }
             /* every live lane's successors of klo and khi in the box: so
              * are those between (the successor moves monotonically along
              * a line, the box is convex), and the box test can go */
@@ -688,6 +1026,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
                 rows_loop(&s, live, klo, khi, 0, 0, &vmin, &vidx);
             }
         }
+    store:
         _mm512_mask_storeu_pd(best + t0, valid, vmin);
         _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,
                                  _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));

@@ -428,24 +428,34 @@ END_TEST
  * control, on random grids where controls hit the bounds, successors leave
  * the box and part of the box is infeasible. */
 /* Fast-path variants: 0 the defaults (on AVX-512, a lane a node with the
- * band bound), 1 the portable kernel, 2 a lane a node without the bound,
- * 3 the node-by-node AVX-512 kernel (chunks) with its default pruning,
- * 4 the same with its pruning the other way round for this lookup. */
-#define NKERNELS 5
+ * band bound and, nearest, the run search), 1 the portable kernel, 2 a
+ * lane a node without any bound, 3 the node-by-node AVX-512 kernel
+ * (chunks) with its default pruning, 4 the same with its pruning the other
+ * way round for this lookup; nearest only: 5 the band bound alone, 6 the
+ * run search alone. */
+#define NKERNELS 7
 static const char *const kernel_names[NKERNELS] = {
-    "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched"};
-static void set_kernel(int kern, int interp)
+    "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched",
+    "lanes, band bound", "lanes, run search"};
+static int set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
     unsetenv("JDT_PRUNE");
+    if (kern >= 5 && interp != JDT_INTERP_NEAREST)
+        return 0; /* the same as the defaults */
     if (kern == 1)
         setenv("JDT_KERNEL", "portable", 1);
     if (kern == 2)
         setenv("JDT_PRUNE", "0", 1);
-    if (kern >= 3)
+    if (kern == 3 || kern == 4)
         setenv("JDT_KERNEL", "nodes", 1);
     if (kern == 4)
         setenv("JDT_PRUNE", interp == JDT_INTERP_NEAREST ? "1" : "0", 1);
+    if (kern == 5)
+        setenv("JDT_KERNEL", "band", 1);
+    if (kern == 6)
+        setenv("JDT_KERNEL", "runs", 1);
+    return 1;
 }
 
 static void fast_vs_reference(int interp, int n)
@@ -459,6 +469,7 @@ static void fast_vs_reference(int interp, int n)
         unsigned char *a = NULL, *b = NULL;
         long la, lb;
         int ra, rb, kern;
+        double tmin, tmax;
         random_problem(&p, interp, m % 2 ? JDT_CRITERION_P2 : JDT_CRITERION_P1);
         /* finer than the exhaustive-search problems: more nodes and
          * controls, so that pruning has something to prune */
@@ -466,6 +477,8 @@ static void fast_vs_reference(int interp, int n)
         p.grid.dtheta3.n = 3 + (int)urand(0, 30);
         p.grid.tau3.n = 2 + (int)urand(0, 80);
         p.terminal_tol = p.grid.dtheta3.max; /* mostly solvable */
+        tmin = p.grid.tau3.min;
+        tmax = p.grid.tau3.max;
         {
             /* controls that cover the torque holding ddtheta3 = 0 at the
              * start's theta3 at every stage, plus a margin */
@@ -482,7 +495,15 @@ static void fast_vs_reference(int interp, int n)
             p.grid.tau3.min = lo;
             p.grid.tau3.max = hi;
         }
-        if (urand(0, 1) < 0.5) {
+        if (m % 3 == 2) {
+            /* a coarse box: each successor's node changes only every few
+             * controls (the run search's case) */
+            p.grid.theta3.n = 3 + (int)urand(0, 8);
+            p.grid.dtheta3.n = 3 + (int)urand(0, 5);
+            p.grid.tau3.n = 20 + (int)urand(0, 60);
+            p.grid.tau3.min = tmin;
+            p.grid.tau3.max = tmax;
+        } else if (urand(0, 1) < 0.5) {
             /* wide control bounds: many successors leave the box */
             p.grid.tau3.min -= urand(0, 20);
             p.grid.tau3.max += urand(0, 20);
@@ -495,7 +516,8 @@ static void fast_vs_reference(int interp, int n)
         /* the fast path with each variant of set_kernel: all must write
          * the reference's bytes */
         for (kern = 0; kern < NKERNELS; kern++) {
-            set_kernel(kern, interp);
+            if (!set_kernel(kern, interp))
+                continue;
             o.method = JDT_SOLVE_FAST;
             ra = jdt_solve(&p, pa, &o, NULL, &e);
             set_kernel(0, interp);

@@ -351,8 +351,8 @@ START_TEST(rows_match_rule)
     /* Bn after B in one table, as dp.c lays them out */
     static double V[NTH * NW], BB[2 * NTH * NW], tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
-    int round, checked = 0, ties = 0, pruned = 0;
-    long long inbox_w = 0, surv_w = 0;
+    int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0;
+    long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0;
     const int nround = rounds(6000);
     for (round = 0; round < nround; round++) {
         const int exact = round % 2 == 0;
@@ -479,14 +479,26 @@ START_TEST(rows_match_rule)
             if (isa == 1 && kern_isa() != KERN_ISA_AVX512)
                 break;
             K.isa = isa ? KERN_ISA_AVX512 : KERN_ISA_PORTABLE;
-            for (band = 0; band < 2; band++) {
+            /* band 0: no bound; 1: the band bound; 2: the run search
+             * (nearest; the band bound in rows it does not take) */
+            for (band = 0; band < 3; band++) {
                 K.B = band ? B : NULL;
                 K.Bn = band ? Bn : NULL;
+                K.runs = band == 2;
                 for (t = 0; t < n; t++) {
                     best[t] = -7.0;
                     arg[t] = -7;
                 }
                 kern_rows_scan(&K, V, &R, best, arg, out);
+                if (isa == 1 && band == 2 && K.interp == JDT_INTERP_NEAREST) {
+                    /* rows the run search takes (its condition: successors
+                     * change node at most every other control) */
+                    const double bw = K.dt * hu * R.inv_a1 * K.ihw;
+                    const double bt = K.half_dt2 * hu * R.inv_a1 * K.ihth;
+                    runs_rows += fabs(bw) + fabs(bt) <= 0.5 &&
+                                 (NU + 1) * (fabs(bw) + fabs(bt)) + 6.0 <= 64.0;
+                    near_rows++;
+                }
                 for (t = 0; t < n; t++) {
                     kern_node nd;
                     double bb;
@@ -513,11 +525,16 @@ START_TEST(rows_match_rule)
                                      "cost %.17g, rule %d %.17g",
                                      round, K.isa, band, t, n, arg[t], best[t], b, bb);
                     checked++;
-                    if (isa == 1 && band == 1) {
+                    if (isa == 1 && band >= 1) {
                         /* every control at the minimum cost survives */
                         double bu;
-                        inbox_w += hi[t] - lo[t] + 1;
-                        surv_w += h2 >= l2 ? h2 - l2 + 1 : 0;
+                        if (band == 1) {
+                            inbox_w += hi[t] - lo[t] + 1;
+                            surv_w += h2 >= l2 ? h2 - l2 + 1 : 0;
+                        } else if (K.interp == JDT_INTERP_NEAREST) {
+                            inbox_r += hi[t] - lo[t] + 1;
+                            surv_r += h2 >= l2 ? h2 - l2 + 1 : 0;
+                        }
                         if (b >= 0)
                             for (u = lo[t]; u <= hi[t]; u++)
                                 if (oracle(&K, V, &nd, u, u, &bu) >= 0 && bu == bb)
@@ -545,6 +562,15 @@ START_TEST(rows_match_rule)
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
     if (kern_isa() == KERN_ISA_AVX512) {
+        fprintf(stderr, "kernel: the run search took %d of %d nearest rows; %.1f%% "
+                        "of their intervals' controls survive it\n",
+                runs_rows, near_rows,
+                inbox_r ? 100.0 * (double)surv_r / (double)inbox_r : 0.0);
+        ck_assert_int_gt(runs_rows, near_rows / 4);
+        /* it prunes more than the band bound */
+        if (!(surv_r * inbox_w < surv_w * inbox_r))
+            ck_abort_msg("run search: %lld of %lld controls survive, band bound %lld "
+                         "of %lld", surv_r, inbox_r, surv_w, inbox_w);
         ck_assert_int_gt(ties, nround / 6);
         /* the bound prunes */
         if (!(surv_w < inbox_w * 7 / 10))
