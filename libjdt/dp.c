@@ -358,7 +358,7 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.hi = sc->hi;
     R.kind = sc->kind;
     R.n = c->nw;
-    R.work = sc->work; /* 16 nw doubles */
+    R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
     kern_intervals(&c->kg, &R, sc->a0, c->nw, sc->lo, sc->hi, sc->kind);
     kern_rows_scan(&c->kg, Vnext, &R, V, sc->arg, sc->cost);
     for (j = 0; j < c->nw; j++) {

@@ -223,7 +223,9 @@ typedef struct kern_rows {
     const double *w, *a0, *q0, *q1;
     const int32_t *lo, *hi, *kind;
     int32_t n;
-    double *work; /* the AVX-512 kernel's: 2 (n + 7) doubles */
+    double *work; /* the AVX-512 kernel's: 3 (n + 7) doubles; it leaves
+                     each node's surviving controls [l2, h2] and a cost
+                     that every control outside them exceeds */
 } kern_rows;
 /* kern_scan of each node of R over [lo[t], hi[t]], into best[t], arg[t]:
  * the same minimum and lowest index as the reference loop.  Every node

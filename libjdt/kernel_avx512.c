@@ -563,11 +563,11 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
  * on the lanes' inputs), so its nearest node changes only where a
  * position crosses a half-integer: the controls split into runs that each
  * read one node of V_{k+1}.  The lanes' own positions differ from the
- * real ones by far less than eps (a control's 1e-9 or more), so a run is
- * widened by eps on each side and rounded outwards: every control lies in
- * the range of the run its lookup reads (where two crossings fall within
- * 2 eps, the short run between them may read either corner node: it
- * takes the lesser).
+ * real ones by far less than eps (a control's 1e-9 or more), so a run's
+ * controls are those within eps of its real interval: every control is
+ * one of the run its lookup reads (where two crossings fall within 2 eps,
+ * the short run between them may read either corner node: it takes the
+ * lesser).
  *  1. The runs, in increasing x (both axes' crossings merged), each with
  *     the bound LB = dt P at the control of its range nearest P's vertex
  *     + its node's V (P is convex: no control of the range costs less).
@@ -641,7 +641,7 @@ TGT INL __m512d runs_node(const scan *s, __mmask8 m,
  * their controls [lod, hid]. */
 TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                         __mmask8 valid, __m512d lod, __m512d hid, __m512d *l2,
-                        __m512d *h2)
+                        __m512d *h2, __m512d *ub)
 {
     const bcast *c = &s->c;
     const __m512d one = s->one, inf = s->inf, ninf = _mm512_set1_pd(-INFINITY);
@@ -708,7 +708,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), s->half));
     __m512d nbw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(jd, hs), Aw), iBw);
     __m512d nbt = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(id, hs), At), iBt);
-    __m512d s0 = x0, fs = rfloor(_mm512_sub_pd(x0, eps));
+    __m512d s0 = x0, fs = rceil(_mm512_sub_pd(x0, eps));
     __m512d Lmin = inf, xm, mfs = lod, mcb = hid, hl = inf, hh = ninf, Vh = inf;
     __mmask8 act = ok, lastw = 0;
     int32_t it, r, cap;
@@ -719,7 +719,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     for (it = 0; act && it < cap; it++) {
         const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
         const __mmask8 mw = _mm512_cmp_pd_mask(nbw, nbt, _CMP_LE_OQ);
-        const __m512d fa = rfloor(_mm512_sub_pd(e, eps)), cb = rceil(_mm512_add_pd(e, eps));
+        const __m512d fa = rceil(_mm512_sub_pd(e, eps)), cb = rfloor(_mm512_add_pd(e, eps));
         __m512d Vr = runs_node(s, act, id, jd);
         __m512d xl, d, LB;
         {
@@ -733,11 +733,11 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                 Vr = _mm512_mask_min_pd(Vr, tiny, Vr, runs_node(s, tiny, ai, aj));
             }
         }
-        /* the bound over the run's outward range [fs, cb] */
+        /* the bound over the run's controls [fs, cb] (+inf if none) */
         xl = _mm512_min_pd(_mm512_max_pd(ru, fs), cb);
         d = _mm512_sub_pd(xl, uv);
         LB = _mm512_add_pd(_mm512_add_pd(dv, _mm512_mul_pd(dc, _mm512_mul_pd(d, d))), Vr);
-        LB = _mm512_mask_mov_pd(inf, act, LB);
+        LB = _mm512_mask_mov_pd(inf, _mm512_mask_cmp_pd_mask(act, fs, cb, _CMP_LE_OQ), LB);
         Lmin = _mm512_min_pd(Lmin, LB);
         run[it].lb = LB;
         run[it].fs = fs;
@@ -762,8 +762,8 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
             mcb = _mm512_mask_mov_pd(mcb, at, run[r].cb);
             found |= at;
         }
-        /* inside that run: P's vertex clamped to [fs + 1, cb - 1] */
-        xm = _mm512_min_pd(_mm512_max_pd(ru, _mm512_add_pd(mfs, one)), _mm512_sub_pd(mcb, one));
+        /* P's vertex clamped into that run's controls */
+        xm = _mm512_min_pd(_mm512_max_pd(ru, mfs), mcb);
     }
     {
         /* lanes the search finished */
@@ -814,6 +814,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         hi2 = _mm512_mask_mov_pd(hi2, dead, s->zero);
         *l2 = lo2;
         *h2 = hi2;
+        *ub = _mm512_mask_mov_pd(inf, good, best);
     }
 }
 
@@ -932,6 +933,8 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     int32_t t0;
     const __m512d th = _mm512_set1_pd(R->th);
     double *const wl = R->work, *const wh = R->work + ((R->n + 7) & ~7);
+    /* the cost every control outside [l2, h2] exceeds (the tests read it) */
+    double *const wu = R->work + 2 * ((R->n + 7) & ~7);
     runs_row rr;
     memset(&rr, 0, sizeof rr);
     scan_grid(K, V, &s);
@@ -946,10 +949,10 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         runs_setup(K, R, &rr);
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
-        __m512d lod, hid, av, u0, b0, l2, h2;
+        __m512d lod, hid, av, u0, b0, l2, h2, ub;
         rows_load(R, t0, valid, th, &s, &lod, &hid);
         if (K->runs && rr.ok && !K->B) {
-            runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2);
+            runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub);
         } else if (K->B) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
             av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
@@ -961,20 +964,24 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             u0 = _mm512_max_pd(_mm512_min_pd(u0, hid), lod);
             b0 = cost_of(&s, tau_of(&s, u0), valid, K->interp == JDT_INTERP_NEAREST, 0);
             rows_bound(K, &s, R, valid, lod, hid, av, u0, b0, &l2, &h2);
+            ub = b0;
             if (K->runs && rr.ok) {
                 /* the run search over the band bound's survivors */
                 const __mmask8 some = _mm512_mask_cmp_pd_mask(valid, l2, h2, _CMP_LE_OQ);
-                __m512d l3, h3;
-                runs_bound(K, &s, &rr, some, l2, h2, &l3, &h3);
+                __m512d l3, h3, u3;
+                runs_bound(K, &s, &rr, some, l2, h2, &l3, &h3, &u3);
                 l2 = _mm512_mask_mov_pd(l2, some, l3);
                 h2 = _mm512_mask_mov_pd(h2, some, h3);
+                ub = _mm512_min_pd(ub, u3);
             }
         } else {
             l2 = lod;
             h2 = hid;
+            ub = s.inf;
         }
         _mm512_storeu_pd(wl + t0, l2);
         _mm512_storeu_pd(wh + t0, h2);
+        _mm512_storeu_pd(wu + t0, ub);
     }
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);

@@ -334,36 +334,68 @@ static void band_min(const double *V, int32_t nth, int32_t nw, int rows,
         }
 }
 
-/* kern_rows_scan (a lane a node, with and without the band bound, on
- * every ISA this CPU runs) against the rule, node by node.  Half the rounds
+/* x moved by up to 3 ulps either way. */
+static double ulps(double x)
+{
+    int k = (int)urand(-3, 4);
+    for (; k > 0; k--)
+        x = nextafter(x, INFINITY);
+    for (; k < 0; k++)
+        x = nextafter(x, -INFINITY);
+    return x;
+}
+
+/* The controls of [lo, hi] whose successor's position (as the lookup
+ * rounds it) lies within 1e-9 of a half-integer on an axis: where the
+ * nearest node changes. */
+static long long edge_controls(const kern_grid *K, const kern_node *n, int32_t lo,
+                               int32_t hi)
+{
+    long long c = 0;
+    int32_t u;
+    for (u = lo; u <= hi; u++) {
+        const double alpha = (K->tau[u] - n->a0) * n->inv_a1;
+        const double x = (n->th + n->w * K->dt + alpha * K->half_dt2 - K->thmin) * K->ihth;
+        const double y = (n->w + alpha * K->dt - K->wmin) * K->ihw;
+        const double fx = x + 0.5 - floor(x + 0.5), fy = y + 0.5 - floor(y + 0.5);
+        c += fx < 1e-9 || fx > 1.0 - 1e-9 || fy < 1e-9 || fy > 1.0 - 1e-9;
+    }
+    return c;
+}
+
+/* kern_rows_scan (a lane a node: without a bound, with the band bound, the
+ * run search over its survivors and the run search alone, on every ISA
+ * this CPU runs) against the rule, node by node.  Half the rounds
  * are binary-exact (dt, tau, a0, alpha on binary grids: dt P and V are
  * small exact sums, so controls the bound may drop often tie the best
  * exactly, and a lower index must win), a third of those with P flat to
- * rounding; the others have real-valued grids with +inf in V and
- * successors leaving the box.  V is high but for sparse low nodes, so a
- * band lookup that misses a row or column is often caught.  Rows have 1 to 19 nodes (masked tails)
- * and each node its own random interval, widened to hold every in-box
- * control (the contract dp.c's node_interval keeps); half of them mark
- * some nodes as not to be scanned (kind != 1), which must stay untouched. */
-START_TEST(rows_match_rule)
+ * rounding and a quarter a few ulps off the grid; the others have
+ * real-valued grids with +inf in V and successors leaving the box.  V is
+ * high but for sparse low nodes, so a band lookup that misses a row or
+ * column, or a run given the wrong node, is often caught.  Rows have 1 to
+ * 19 nodes (masked tails) and each node its own random interval, widened
+ * to hold every in-box control (the contract dp.c's node_interval keeps);
+ * half of them mark some nodes as not to be scanned (kind != 1), which
+ * must stay untouched.  With edges set every round is binary, moved a few
+ * ulps, nearest. */
+static void rows_rounds(int nround, int edges)
 {
     enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
     /* Bn after B in one table, as dp.c lays them out */
     static double V[NTH * NW], BB[2 * NTH * NW], tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0;
-    long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0;
-    const int nround = rounds(6000);
+    long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, edge = 0;
     for (round = 0; round < nround; round++) {
-        const int exact = round % 2 == 0;
+        const int exact = edges || round % 2 == 0;
         kern_grid K;
         kern_rows R;
-        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[2 * (NMAX + 7)];
+        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[3 * (NMAX + 7)];
         int32_t lo[NMAX], hi[NMAX], arg[NMAX], kind[NMAX], n, t, u;
         int isa, band;
         double hu;
         memset(&K, 0, sizeof K);
-        K.interp = (round / 2) % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        K.interp = !edges && (round / 2) % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
         K.thmin = -1.0;
         K.thmax = 1.0;
         K.nth = NTH;
@@ -424,7 +456,9 @@ START_TEST(rows_match_rule)
         if (exact) {
             R.th = 0.25 * (double)(int)urand(-24, 25);
             R.inv_a1 = (urand(0, 1) < 0.5 ? 1.0 : -1.0) * (urand(0, 1) < 0.5 ? 1.0 : 2.0);
-            R.q2 = round % 3 == 2 ? 1e-40 : urand(0, 1) < 0.5 ? 16.0 : 32.0;
+            R.q2 = round % 3 == 2 || (edges && round % 2) ? 1e-40
+                   : urand(0, 1) < 0.5                    ? 16.0
+                                                          : 32.0;
         } else {
             R.th = urand(-1.0, 1.0);
             R.inv_a1 = 1.0 / (urand(0, 1) < 0.5 ? urand(0.05, 1) : -urand(0.05, 1));
@@ -435,7 +469,7 @@ START_TEST(rows_match_rule)
             if (exact) {
                 w[t] = (double)(int)urand(-14, 15);
                 a0[t] = -10.0 + 0.25 * (double)(int)urand(0, NU);
-                q0[t] = round % 3 == 2 ? (double)(int)urand(0, 3) : 0.0;
+                q0[t] = R.q2 < 1.0 ? (double)(int)urand(0, 3) : 0.0;
                 q1[t] = 0.0;
                 lo[t] = (int32_t)urand(0, 20);
                 hi[t] = NU - 1 - (int32_t)urand(0, 20);
@@ -448,6 +482,16 @@ START_TEST(rows_match_rule)
                 hi[t] = lo[t] + (int32_t)urand(0, NU - lo[t]);
                 if (hi[t] > NU - 1)
                     hi[t] = NU - 1;
+            }
+        }
+        if (exact && (edges || round % 4 == 2)) {
+            /* a few ulps off the binary grid: positions a rounding away from
+             * the half-integers where the nearest node changes, so that the
+             * lanes' roundings and the run search's may disagree there */
+            R.th = ulps(R.th);
+            for (t = 0; t < n; t++) {
+                w[t] = ulps(w[t]);
+                a0[t] = ulps(a0[t]);
             }
         }
         for (t = 0; t < n; t++) {
@@ -479,12 +523,13 @@ START_TEST(rows_match_rule)
             if (isa == 1 && kern_isa() != KERN_ISA_AVX512)
                 break;
             K.isa = isa ? KERN_ISA_AVX512 : KERN_ISA_PORTABLE;
-            /* band 0: no bound; 1: the band bound; 2: the run search
-             * (nearest; the band bound in rows it does not take) */
-            for (band = 0; band < 3; band++) {
-                K.B = band ? B : NULL;
-                K.Bn = band ? Bn : NULL;
-                K.runs = band == 2;
+            /* band 0: no bound; 1: the band bound; 2: the run search over
+             * the band bound's survivors (nearest; the band bound alone in
+             * rows it does not take); 3: the run search alone */
+            for (band = 0; band < 4; band++) {
+                K.B = band == 1 || band == 2 ? B : NULL;
+                K.Bn = K.B ? Bn : NULL;
+                K.runs = band >= 2;
                 for (t = 0; t < n; t++) {
                     best[t] = -7.0;
                     arg[t] = -7;
@@ -504,8 +549,10 @@ START_TEST(rows_match_rule)
                     double bb;
                     int32_t b;
                     /* the AVX-512 kernel leaves each node's surviving
-                     * controls [l2, h2] in work (white-box) */
+                     * controls [l2, h2] in work, and a cost U that every
+                     * control outside them exceeds (white-box) */
                     const double l2 = work[t], h2 = work[((n + 7) & ~7) + t];
+                    const double U = work[2 * ((n + 7) & ~7) + t];
                     if (R.kind && kind[t] != 1) {
                         if (!(best[t] == -7.0 && arg[t] == -7))
                             ck_abort_msg("round %d isa %d: node %d of kind %d written",
@@ -525,23 +572,32 @@ START_TEST(rows_match_rule)
                                      "cost %.17g, rule %d %.17g",
                                      round, K.isa, band, t, n, arg[t], best[t], b, bb);
                     checked++;
+                    if (edges && isa == 1 && band == 3)
+                        edge += edge_controls(&K, &nd, lo[t], hi[t]);
                     if (isa == 1 && band >= 1) {
                         /* every control at the minimum cost survives */
                         double bu;
                         if (band == 1) {
                             inbox_w += hi[t] - lo[t] + 1;
                             surv_w += h2 >= l2 ? h2 - l2 + 1 : 0;
-                        } else if (K.interp == JDT_INTERP_NEAREST) {
+                        } else if (band == 2 && K.interp == JDT_INTERP_NEAREST) {
                             inbox_r += hi[t] - lo[t] + 1;
                             surv_r += h2 >= l2 ? h2 - l2 + 1 : 0;
                         }
+                        /* every finite cost <= U (the minimum's among
+                         * them) survives */
                         if (b >= 0)
                             for (u = lo[t]; u <= hi[t]; u++)
-                                if (oracle(&K, V, &nd, u, u, &bu) >= 0 && bu == bb)
+                                if (oracle(&K, V, &nd, u, u, &bu) >= 0 && bu <= U)
                                     if (!(l2 <= u && u <= h2))
-                                        ck_abort_msg("round %d node %d: control %d at the "
-                                                     "minimum outside the survivors [%g, %g]",
-                                                     round, t, u, l2, h2);
+                                        ck_abort_msg("round %d band %d node %d: control %d "
+                                                     "of cost %.17g <= %.17g outside the "
+                                                     "survivors [%g, %g] (minimum %.17g)",
+                                                     round, band, t, u, bu, U, l2, h2, bb);
+                        if (b >= 0 && !(bb <= U))
+                            ck_abort_msg("round %d band %d node %d: the minimum %.17g "
+                                         "above U = %.17g",
+                                         round, band, t, bb, U);
                     }
                     if (isa == 1 && band == 1 && b >= 0) {
                         double bu;
@@ -561,6 +617,13 @@ START_TEST(rows_match_rule)
                     "intervals' controls survive the bound\n",
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
+    if (edges) {
+        fprintf(stderr, "kernel: %lld controls of the run search's rows a rounding "
+                        "away from a change of node\n", edge);
+        if (kern_isa() == KERN_ISA_AVX512)
+            ck_assert_int_gt(edge, nround);
+        return;
+    }
     if (kern_isa() == KERN_ISA_AVX512) {
         fprintf(stderr, "kernel: the run search took %d of %d nearest rows; %.1f%% "
                         "of their intervals' controls survive it\n",
@@ -580,6 +643,21 @@ START_TEST(rows_match_rule)
         fprintf(stderr, "kernel: no AVX-512 kernel here (F and DQ, CPU or build): the "
                         "lane-a-node kernel and its bound not run\n");
     }
+}
+
+START_TEST(rows_match_rule)
+{
+    rows_rounds(rounds(6000), 0);
+}
+END_TEST
+
+/* The same on binary grids moved a few ulps (the nearest node changes a
+ * rounding away from many controls), flat P half the time, nearest only:
+ * where the lanes' lookups and the run search's crossings may round
+ * differently. */
+START_TEST(runs_at_rounding_edges)
+{
+    rows_rounds(rounds(6000), 1);
 }
 END_TEST
 
@@ -733,6 +811,7 @@ int main(void)
     tcase_add_test(tc, prune_keeps_exact_ties);
     tcase_add_test(tc, window_rows_match_definition);
     tcase_add_test(tc, rows_match_rule);
+    tcase_add_test(tc, runs_at_rounding_edges);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, intervals_hold_every_inbox_control);
     tcase_add_test(tc, crc32c_same_everywhere);
