@@ -71,6 +71,8 @@ typedef struct dp_ctx {
                                        the chunk pruning; or the two band
                                        tables (kg.B, kg.Bn), 2 nodes long */
     double vmin;                    /* minimum of V_{k+1} */
+    int cells;                      /* the run search, bilinear: kg.C */
+    double *cmin;                   /* kg.C, the cell minima */
     int32_t nbth, nbw;
     kern_grid kg;                   /* the grid for kernel.c */
     const double *wnode;            /* dtheta3 node values */
@@ -480,6 +482,42 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
     return 1;
 }
 
+/* Cell minima of a finished stage's cost-to-go (kern_grid.C). */
+static void build_cells(dp_ctx *c, const double *V, int threads)
+{
+    int32_t i;
+    (void)threads;
+#ifdef JDT_HAVE_OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+    for (i = 0; i < c->nth - 1; i++)
+        kern_window(V, c->nw, 2, i, c->cmin + (size_t)i * (size_t)c->nw);
+    c->kg.C = c->cmin;
+}
+
+/* The share of rows the run search takes (kernel_avx512.c runs_setup: a
+ * successor changes node at most every other control, and at most 58
+ * times over the controls), in a sample: 17 theta3 nodes at 5 times. */
+static double runs_share(const dp_ctx *c)
+{
+    const double per = c->hu * (c->dt / c->hw + c->half_dt2 / c->hth);
+    int h, m, seen = 0, ok = 0;
+    for (h = 0; h < 5; h++) {
+        const double t = 0.25 * (double)h * c->p->path.duration;
+        for (m = 0; m <= 16; m++) {
+            const int32_t i = (int32_t)((int64_t)(c->nth - 1) * m / 16);
+            task_row r;
+            double b;
+            if (!task_row_eval(&c->task, t, axis_node(c->ath, c->hth, i), &r))
+                continue;
+            b = per / fabs(r.a1);
+            seen++;
+            ok += b <= 0.5 && (double)(c->nu + 1) * b + 6.0 <= 64.0;
+        }
+    }
+    return seen ? (double)ok / (double)seen : 0.0;
+}
+
 /* Block minima of a finished stage's cost-to-go (for node_fast). */
 static void build_block_min(dp_ctx *c, const double *V, int threads)
 {
@@ -567,6 +605,8 @@ static void build_bounds(dp_ctx *c, const double *V, int threads)
     if (c->rows) {
         if (c->band)
             build_band(c, V, threads);
+        if (c->cells)
+            build_cells(c, V, threads);
         return;
     }
     if (c->win) {
@@ -592,7 +632,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
-    size_t nodes, vbytes, bbytes, wbytes, bper, mbytes = 0;
+    size_t nodes, vbytes, bbytes, wbytes, cbytes, bper, mbytes = 0;
     unsigned char *batch = NULL;
     void *map = NULL;
     double last_ck;
@@ -680,12 +720,17 @@ int jdt_solve(const jdt_problem *p, const char *path,
         const int nobound = e && strcmp(e, "0") == 0;
         c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                  !(k && strcmp(k, "nodes") == 0);
-        /* nearest: the run search over the band bound's survivors, in the
-         * rows where it applies; JDT_KERNEL=band leaves it out,
-         * JDT_KERNEL=runs the band bound */
-        c.kg.runs = c.rows && !nobound && p->interp == JDT_INTERP_NEAREST &&
-                    !(k && strcmp(k, "band") == 0);
-        c.band = c.rows && !nobound && !(c.kg.runs && k && strcmp(k, "runs") == 0);
+        /* nearest: the run search in the rows it takes; where it takes
+         * nearly all (a sample), without the band bound, else over the
+         * band bound's survivors.  JDT_KERNEL=band leaves the run search
+         * out, JDT_KERNEL=runs the band bound, JDT_KERNEL=both keeps
+         * both. */
+        c.kg.runs = c.rows && !nobound && !(k && strcmp(k, "band") == 0);
+        c.cells = c.kg.runs && p->interp == JDT_INTERP_BILINEAR;
+        c.band = c.rows && !nobound &&
+                 !(c.kg.runs && ((k && strcmp(k, "runs") == 0) ||
+                                 (!(k && strcmp(k, "both") == 0) &&
+                                  runs_share(&c) >= 0.9)));
         c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }
@@ -696,6 +741,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     vbytes = 2 * nodes * sizeof *Vnext;
     bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
     wbytes = c.prune ? nodes * sizeof *c.win : c.band ? 2 * nodes * sizeof *c.win : 0;
+    cbytes = c.cells ? nodes * sizeof *c.cmin : 0;
     {
         /* the tables and the two slabs go to the scratch mapping once
          * they reach PF_SCRATCH_MIN together, so that anonymous memory
@@ -709,7 +755,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             if (*end == '\0')
                 lim = (size_t)v;
         }
-        vmap = vbytes + bbytes + wbytes + 4 * nodes >= lim;
+        vmap = vbytes + bbytes + wbytes + cbytes + 4 * nodes >= lim;
     }
     if (!vmap) {
         Vnext = malloc(nodes * sizeof *Vnext);
@@ -720,6 +766,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.bmin = malloc(bbytes);
     if (!vmap && (c.prune || c.band))
         c.win = malloc(wbytes);
+    if (!vmap && c.cells)
+        c.cmin = malloc(cbytes);
     if (c.band)
         c.bandtmp = malloc((size_t)threads * (size_t)(c.nw + KERN_BAND_COLS) * sizeof *c.bandtmp);
     tau = malloc((size_t)c.nu * sizeof *tau);
@@ -735,7 +783,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     if (c.prune || c.rows)
         batch = malloc((size_t)threads * bper);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
-                   ((c.prune || c.band) && !c.win))) ||
+                   ((c.prune || c.band) && !c.win) || (c.cells && !c.cmin))) ||
         !feas ||
         !tau || !wnode || (c.band && !c.bandtmp) ||
         !sc || !scratch || ((c.prune || c.rows) && !batch)) {
@@ -805,6 +853,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         }
         c.kg.W = NULL;
         c.kg.B = c.kg.Bn = NULL;
+        c.kg.C = NULL;
         c.kg.Vmin = INFINITY;
     }
     if ((rc = pf_create(path, p, &w, err)))
@@ -814,7 +863,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
          * stage slab live in file-backed pages, so anonymous memory stays
          * small whatever the grid */
         const size_t sbytes = (nodes * 4u + 63u) / 64u * 64u; /* 2 slabs */
-        mbytes = vbytes + sbytes + bbytes + wbytes;
+        mbytes = vbytes + sbytes + bbytes + wbytes + cbytes;
         map = pf_scratch_map(w, mbytes, err, &rc);
         if (!map)
             goto out;
@@ -826,6 +875,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
         if (c.prune || c.band)
             c.win = (double *)(void *)((unsigned char *)map + vbytes + sbytes +
                                        bbytes);
+        if (c.cells)
+            c.cmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes +
+                                        bbytes + wbytes);
     }
 
     /* stage N-1 feasibility per theta node: the terminal set of stage N-2 */
@@ -970,6 +1022,7 @@ out:
         free(Vcur);
         free(c.bmin);
         free(c.win);
+        free(c.cmin);
     }
     free(feas);
     free(tau);

@@ -165,9 +165,13 @@ typedef struct kern_grid {
     int32_t brows;         /* rows of a band of B and Bn */
     double hu;             /* tau3 step: tau[u] == tau[0] + u * hu */
     int32_t nu;            /* controls */
-    /* kern_rows takes the run search (nearest lookup, AVX-512 kernel)
+    /* kern_rows takes the run search (AVX-512 kernel; bilinear needs C)
      * where it applies, else the band bound (B set) or no bound */
     int runs;
+    /* Cell minima of V_{k+1} for the run search with bilinear lookup:
+     * C[i nw + j] = min V over nodes [i, i+1] x [j, j+1], i <= nth - 2,
+     * j <= nw - 2 (kern_window with 2). */
+    const double *C;
 } kern_grid;
 
 /* The bands of kern_grid.B: the rows that the successors of a side of a

@@ -624,24 +624,33 @@ TGT INL __m512d rceil(__m512d x)
     return _mm512_roundscale_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
 }
 
-/* V_{k+1} at nodes (i, j) (integral doubles), +inf off the grid. */
-TGT INL __m512d runs_node(const scan *s, __mmask8 m,
-                          __m512d i, __m512d j)
+/* Nearest: V_{k+1} at nodes (i, j) (integral doubles); bilinear: the
+ * least V of cells (i, j) (K->C, the cells clamped to n - 2 as
+ * axis_cell does); +inf off the grid. */
+TGT INL __m512d runs_node(const kern_grid *K, const scan *s, __mmask8 m,
+                          __m512d i, __m512d j, int nearest)
 {
+    const __m512d top_i = _mm512_set1_pd((double)(K->nth - 1));
+    const __m512d top_j = _mm512_set1_pd((double)(K->nw - 1));
     m = _mm512_mask_cmp_pd_mask(m, i, s->zero, _CMP_GE_OQ);
     m = _mm512_mask_cmp_pd_mask(m, j, s->zero, _CMP_GE_OQ);
-    /* nearest: ilimd, jlimd are n - 1 */
-    m = _mm512_mask_cmp_pd_mask(m, i, s->ilimd, _CMP_LE_OQ);
-    m = _mm512_mask_cmp_pd_mask(m, j, s->jlimd, _CMP_LE_OQ);
+    m = _mm512_mask_cmp_pd_mask(m, i, top_i, _CMP_LE_OQ);
+    m = _mm512_mask_cmp_pd_mask(m, j, top_j, _CMP_LE_OQ);
+    if (nearest)
+        return _mm512_mask_i64gather_pd(
+            s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), s->V, 8);
+    /* bilinear: ilimd, jlimd are n - 2 */
+    i = _mm512_min_pd(i, s->ilimd);
+    j = _mm512_min_pd(j, s->jlimd);
     return _mm512_mask_i64gather_pd(
-        s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), s->V, 8);
+        s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), K->C, 8);
 }
 
 /* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
  * their controls [lod, hid]. */
 TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                         __mmask8 valid, __m512d lod, __m512d hid, __m512d *l2,
-                        __m512d *h2, __m512d *ub)
+                        __m512d *h2, __m512d *ub, int nearest)
 {
     const bcast *c = &s->c;
     const __m512d one = s->one, inf = s->inf, ninf = _mm512_set1_pd(-INFINITY);
@@ -649,7 +658,12 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d iBw = _mm512_set1_pd(rr->ibw), iBt = _mm512_set1_pd(rr->ibt);
     /* crossings are |1/B| controls apart; the node index moves by sg */
     const __m512d gw = _mm512_set1_pd(fabs(rr->ibw)), gt = _mm512_set1_pd(fabs(rr->ibt));
-    const __m512d sg = _mm512_set1_pd(rr->sg), hs = _mm512_set1_pd(0.5 * rr->sg);
+    /* the node (nearest) or cell (bilinear) changes where the position
+     * crosses a half-integer or an integer: the next crossing is at the
+     * index + hs */
+    const __m512d sg = _mm512_set1_pd(rr->sg);
+    const __m512d hs = _mm512_set1_pd(nearest ? 0.5 * rr->sg : rr->sg > 0.0 ? 1.0 : 0.0);
+    const __m512d h0 = nearest ? s->half : s->zero;
     const __m512d alpha0 = _mm512_mul_pd(_mm512_sub_pd(s->tau0, c->a0), c->ia1);
     const __m512d Aw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(c->w, _mm512_mul_pd(c->dt, alpha0)),
                                                    c->wmin), s->ihw);
@@ -704,8 +718,8 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     /* from control lo - 1 to hi + 1, so that the nodes of lo and hi are
      * among the runs */
     const __m512d x0 = _mm512_sub_pd(lod, one), x1 = _mm512_add_pd(hid, one);
-    __m512d jd = rfloor(_mm512_add_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, x0)), s->half));
-    __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), s->half));
+    __m512d jd = rfloor(_mm512_add_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, x0)), h0));
+    __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), h0));
     __m512d nbw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(jd, hs), Aw), iBw);
     __m512d nbt = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(id, hs), At), iBt);
     __m512d s0 = x0, fs = rceil(_mm512_sub_pd(x0, eps));
@@ -720,7 +734,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
         const __mmask8 mw = _mm512_cmp_pd_mask(nbw, nbt, _CMP_LE_OQ);
         const __m512d fa = rceil(_mm512_sub_pd(e, eps)), cb = rfloor(_mm512_add_pd(e, eps));
-        __m512d Vr = runs_node(s, act, id, jd);
+        __m512d Vr = runs_node(K, s, act, id, jd, nearest);
         __m512d xl, d, LB;
         {
             /* a run shorter than 2 eps after a crossing: the corner node
@@ -730,7 +744,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
             if (tiny) {
                 const __m512d di = _mm512_mask_blend_pd(lastw, _mm512_sub_pd(s->zero, sg), sg);
                 const __m512d ai = _mm512_add_pd(id, di), aj = _mm512_sub_pd(jd, di);
-                Vr = _mm512_mask_min_pd(Vr, tiny, Vr, runs_node(s, tiny, ai, aj));
+                Vr = _mm512_mask_min_pd(Vr, tiny, Vr, runs_node(K, s, tiny, ai, aj, nearest));
             }
         }
         /* the bound over the run's controls [fs, cb] (+inf if none) */
@@ -775,7 +789,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         const __m512d cst = _mm512_min_pd(_mm512_max_pd(xm, blo), bhi);
         const __mmask8 have = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_LT_OQ) &
                                          _mm512_cmp_pd_mask(blo, bhi, _CMP_LE_OQ));
-        const __m512d best = cost_of(s, tau_of(s, cst), have, 1, 0);
+        const __m512d best = cost_of(s, tau_of(s, cst), have, nearest, 0);
         const __mmask8 good = _mm512_mask_cmp_pd_mask(have, best, inf, _CMP_LT_OQ);
         const __m512d thr = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
         /* no bound is finite: every control reads +inf */
@@ -945,14 +959,17 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     s.a1 = _mm512_set1_pd(1.0 / R->inv_a1);
     s.tau0 = _mm512_set1_pd(K->tau[0]);
     s.hu = _mm512_set1_pd(K->hu);
-    if (K->runs && K->interp == JDT_INTERP_NEAREST)
+    if (K->runs && (K->interp == JDT_INTERP_NEAREST || K->C))
         runs_setup(K, R, &rr);
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         __m512d lod, hid, av, u0, b0, l2, h2, ub;
         rows_load(R, t0, valid, th, &s, &lod, &hid);
         if (K->runs && rr.ok && !K->B) {
-            runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub);
+            if (K->interp == JDT_INTERP_NEAREST)
+                runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub, 1);
+            else
+                runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub, 0);
         } else if (K->B) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
             av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
@@ -969,7 +986,10 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
                 /* the run search over the band bound's survivors */
                 const __mmask8 some = _mm512_mask_cmp_pd_mask(valid, l2, h2, _CMP_LE_OQ);
                 __m512d l3, h3, u3;
-                runs_bound(K, &s, &rr, some, l2, h2, &l3, &h3, &u3);
+                if (K->interp == JDT_INTERP_NEAREST)
+                    runs_bound(K, &s, &rr, some, l2, h2, &l3, &h3, &u3, 1);
+                else
+                    runs_bound(K, &s, &rr, some, l2, h2, &l3, &h3, &u3, 0);
                 l2 = _mm512_mask_mov_pd(l2, some, l3);
                 h2 = _mm512_mask_mov_pd(h2, some, h3);
                 ub = _mm512_min_pd(ub, u3);

@@ -432,11 +432,11 @@ END_TEST
  * lane a node without any bound, 3 the node-by-node AVX-512 kernel
  * (chunks) with its default pruning, 4 the same with its pruning the other
  * way round for this lookup; nearest only: 5 the band bound alone, 6 the
- * run search alone. */
-#define NKERNELS 7
+ * run search alone, 7 the run search over the band bound's survivors. */
+#define NKERNELS 8
 static const char *const kernel_names[NKERNELS] = {
     "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched",
-    "lanes, band bound", "lanes, run search"};
+    "lanes, band bound", "lanes, run search", "lanes, both"};
 static int set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
@@ -455,6 +455,8 @@ static int set_kernel(int kern, int interp)
         setenv("JDT_KERNEL", "band", 1);
     if (kern == 6)
         setenv("JDT_KERNEL", "runs", 1);
+    if (kern == 7)
+        setenv("JDT_KERNEL", "both", 1);
     return 1;
 }
 
