@@ -236,7 +236,10 @@ typedef struct kern_rows {
  * scanned must have q2 > 0 and finite q0, q1 and interval bounds (kind 1
  * of kern_intervals; with kind NULL, the caller vouches for every node).  The AVX-512
  * kernel takes eight nodes a vector (a lane a node) and, with K->B set,
- * scans only the controls that can beat the cost at P's vertex. */
+ * scans only the controls that can beat the cost at P's vertex; with
+ * K->runs (and K->C, bilinear), only those of the runs of controls that
+ * read one node or cell and can reach the exact cost found in the run of
+ * the least bound. */
 void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
                     double *best, int32_t *arg, double *out);
 /* dp.c node_interval for the n nodes of R (a0v[t] their a0), with the

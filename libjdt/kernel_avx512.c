@@ -556,21 +556,24 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
     *h2 = hi2;
 }
 
-/* ---- kern_rows with K->runs: the run search (nearest lookup) ----
+/* ---- kern_rows with K->runs: the run search ----
  *
  * Along a node's controls x the successor's positions (in nodes) are
  * affine, pos_w(x) = Aw + Bw x and pos_t(x) = At + Bt x (real arithmetic
  * on the lanes' inputs), so its nearest node changes only where a
- * position crosses a half-integer: the controls split into runs that each
- * read one node of V_{k+1}.  The lanes' own positions differ from the
- * real ones by far less than eps (a control's 1e-9 or more), so a run's
- * controls are those within eps of its real interval: every control is
- * one of the run its lookup reads (where two crossings fall within 2 eps,
- * the short run between them may read either corner node: it takes the
- * lesser).
+ * position crosses a half-integer, and its bilinear cell where one
+ * crosses an integer: the controls split into runs that each read one
+ * node of V_{k+1} (nearest), or blend the four of one cell, which are at
+ * least the cell's minimum in K->C (bilinear).  The lanes' own positions
+ * differ from the real ones by far less than eps (a control's 1e-9 or
+ * more), so a run's controls are those within eps of its real interval:
+ * every control is one of the run its lookup reads (where two crossings
+ * fall within 2 eps, the short run between them may read either corner
+ * node or cell: it takes the lesser).
  *  1. The runs, in increasing x (both axes' crossings merged), each with
  *     the bound LB = dt P at the control of its range nearest P's vertex
- *     + its node's V (P is convex: no control of the range costs less).
+ *     + its node's V or cell's minimum (P is convex: no control of the
+ *     range costs less).
  *  2. The exact cost `best` at a control of the box inside the run of the
  *     least bound (P's vertex clamped into it): an upper bound of the
  *     node's minimum.

@@ -431,18 +431,16 @@ END_TEST
  * band bound and, nearest, the run search), 1 the portable kernel, 2 a
  * lane a node without any bound, 3 the node-by-node AVX-512 kernel
  * (chunks) with its default pruning, 4 the same with its pruning the other
- * way round for this lookup; nearest only: 5 the band bound alone, 6 the
- * run search alone, 7 the run search over the band bound's survivors. */
+ * way round for this lookup, 5 the band bound alone, 6 the run search
+ * alone, 7 the run search over the band bound's survivors. */
 #define NKERNELS 8
 static const char *const kernel_names[NKERNELS] = {
     "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched",
     "lanes, band bound", "lanes, run search", "lanes, both"};
-static int set_kernel(int kern, int interp)
+static void set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
     unsetenv("JDT_PRUNE");
-    if (kern >= 5 && interp != JDT_INTERP_NEAREST)
-        return 0; /* the same as the defaults */
     if (kern == 1)
         setenv("JDT_KERNEL", "portable", 1);
     if (kern == 2)
@@ -457,7 +455,6 @@ static int set_kernel(int kern, int interp)
         setenv("JDT_KERNEL", "runs", 1);
     if (kern == 7)
         setenv("JDT_KERNEL", "both", 1);
-    return 1;
 }
 
 static void fast_vs_reference(int interp, int n)
@@ -518,8 +515,7 @@ static void fast_vs_reference(int interp, int n)
         /* the fast path with each variant of set_kernel: all must write
          * the reference's bytes */
         for (kern = 0; kern < NKERNELS; kern++) {
-            if (!set_kernel(kern, interp))
-                continue;
+            set_kernel(kern, interp);
             o.method = JDT_SOLVE_FAST;
             ra = jdt_solve(&p, pa, &o, NULL, &e);
             set_kernel(0, interp);

@@ -346,8 +346,8 @@ static double ulps(double x)
 }
 
 /* The controls of [lo, hi] whose successor's position (as the lookup
- * rounds it) lies within 1e-9 of a half-integer on an axis: where the
- * nearest node changes. */
+ * rounds it) lies within 1e-9 of a half-integer (nearest) or an integer
+ * (bilinear) on an axis: where the node or the cell changes. */
 static long long edge_controls(const kern_grid *K, const kern_node *n, int32_t lo,
                                int32_t hi)
 {
@@ -357,7 +357,8 @@ static long long edge_controls(const kern_grid *K, const kern_node *n, int32_t l
         const double alpha = (K->tau[u] - n->a0) * n->inv_a1;
         const double x = (n->th + n->w * K->dt + alpha * K->half_dt2 - K->thmin) * K->ihth;
         const double y = (n->w + alpha * K->dt - K->wmin) * K->ihw;
-        const double fx = x + 0.5 - floor(x + 0.5), fy = y + 0.5 - floor(y + 0.5);
+        const double h = K->interp == JDT_INTERP_NEAREST ? 0.5 : 0.0;
+        const double fx = x + h - floor(x + h), fy = y + h - floor(y + h);
         c += fx < 1e-9 || fx > 1.0 - 1e-9 || fy < 1e-9 || fy > 1.0 - 1e-9;
     }
     return c;
@@ -377,12 +378,12 @@ static long long edge_controls(const kern_grid *K, const kern_node *n, int32_t l
  * to hold every in-box control (the contract dp.c's node_interval keeps);
  * half of them mark some nodes as not to be scanned (kind != 1), which
  * must stay untouched.  With edges set every round is binary, moved a few
- * ulps, nearest. */
+ * ulps. */
 static void rows_rounds(int nround, int edges)
 {
     enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
     /* Bn after B in one table, as dp.c lays them out */
-    static double V[NTH * NW], BB[2 * NTH * NW], tau[NU], out[NU];
+    static double V[NTH * NW], BB[2 * NTH * NW], CC[NTH * NW], tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, edge = 0;
@@ -395,7 +396,7 @@ static void rows_rounds(int nround, int edges)
         int isa, band;
         double hu;
         memset(&K, 0, sizeof K);
-        K.interp = !edges && (round / 2) % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        K.interp = (edges ? round / 3 : round / 2) % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
         K.thmin = -1.0;
         K.thmax = 1.0;
         K.nth = NTH;
@@ -449,6 +450,8 @@ static void rows_rounds(int nround, int edges)
         }
         band_min(V, NTH, NW, K.brows, KERN_BAND_COLS, B);
         band_min(V, NTH, NW, K.brows, KERN_BAND_NARROW, Bn);
+        /* the cells' minima (the bilinear run search's), by definition */
+        band_min(V, NTH, NW, 2, 2, CC);
         K.Vmin = INFINITY;
         for (u = 0; u < NTH * NW; u++)
             K.Vmin = V[u] < K.Vmin ? V[u] : K.Vmin;
@@ -530,12 +533,13 @@ static void rows_rounds(int nround, int edges)
                 K.B = band == 1 || band == 2 ? B : NULL;
                 K.Bn = K.B ? Bn : NULL;
                 K.runs = band >= 2;
+                K.C = band >= 2 && K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
                 for (t = 0; t < n; t++) {
                     best[t] = -7.0;
                     arg[t] = -7;
                 }
                 kern_rows_scan(&K, V, &R, best, arg, out);
-                if (isa == 1 && band == 2 && K.interp == JDT_INTERP_NEAREST) {
+                if (isa == 1 && band == 2) {
                     /* rows the run search takes (its condition: successors
                      * change node at most every other control) */
                     const double bw = K.dt * hu * R.inv_a1 * K.ihw;
@@ -580,7 +584,7 @@ static void rows_rounds(int nround, int edges)
                         if (band == 1) {
                             inbox_w += hi[t] - lo[t] + 1;
                             surv_w += h2 >= l2 ? h2 - l2 + 1 : 0;
-                        } else if (band == 2 && K.interp == JDT_INTERP_NEAREST) {
+                        } else if (band == 2) {
                             inbox_r += hi[t] - lo[t] + 1;
                             surv_r += h2 >= l2 ? h2 - l2 + 1 : 0;
                         }
@@ -625,7 +629,7 @@ static void rows_rounds(int nround, int edges)
         return;
     }
     if (kern_isa() == KERN_ISA_AVX512) {
-        fprintf(stderr, "kernel: the run search took %d of %d nearest rows; %.1f%% "
+        fprintf(stderr, "kernel: the run search took %d of %d rows; %.1f%% "
                         "of their intervals' controls survive it\n",
                 runs_rows, near_rows,
                 inbox_r ? 100.0 * (double)surv_r / (double)inbox_r : 0.0);
@@ -651,8 +655,8 @@ START_TEST(rows_match_rule)
 }
 END_TEST
 
-/* The same on binary grids moved a few ulps (the nearest node changes a
- * rounding away from many controls), flat P half the time, nearest only:
+/* The same on binary grids moved a few ulps (the nearest node or the cell
+ * changes a rounding away from many controls), flat P half the time:
  * where the lanes' lookups and the run search's crossings may round
  * differently. */
 START_TEST(runs_at_rounding_edges)
