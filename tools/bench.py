@@ -34,7 +34,9 @@ def rss_kib(pid: int):
 
 # the fast path's kernel variants, as the environment selects them
 KERNEL_ENV = {"best": {}, "portable": {"JDT_KERNEL": "portable"},
-              "lanes, no bound": {"JDT_PRUNE": "0"}, "chunks": {"JDT_KERNEL": "nodes"}}
+              "lanes, no bound": {"JDT_PRUNE": "0"},
+              "lanes, band bound": {"JDT_KERNEL": "band"},
+              "chunks": {"JDT_KERNEL": "nodes"}}
 
 
 def run_case(exe: str, args, out: Path, env=None) -> dict:
@@ -100,8 +102,9 @@ def huge(a, solve: str, outdir: Path) -> int:
     """Item 6: theta3 30x finer than the paper's, a policy larger than RAM."""
     import shutil
     nth = a.huge_theta3_n
-    # policy; scratch: two cost-to-go stages, two slabs, the band tables
-    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * (16 + 4 + 16) + (1 << 26)
+    # policy; scratch: two cost-to-go stages, two slabs, the band tables,
+    # the cell minima
+    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * (16 + 4 + 16 + 8) + (1 << 26)
     free = shutil.disk_usage(outdir).free
     print(f"huge grid {nth} x 101 x 301: needs {need / 1e9:.1f} GB on disk "
           f"(policy + cost-to-go scratch), {free / 1e9:.1f} GB free", file=sys.stderr)
@@ -210,10 +213,12 @@ def main() -> int:
             for threads in (1, 2):
                 cases.append((interp, crit, "fast", threads, "best"))
         cases.append((interp, "P1", "fast", 2, "portable"))
-        # on AVX-512 CPUs: the lane-a-node kernel without its band bound,
-        # and the node-by-node chunk kernel (the previous default); the
-        # best kernel elsewhere
+        # on AVX-512 CPUs: the lane-a-node kernel without any bound, with
+        # the band bound alone (without the run search: the previous
+        # default), and the node-by-node chunk kernel; the best kernel
+        # elsewhere
         cases.append((interp, "P1", "fast", 2, "lanes, no bound"))
+        cases.append((interp, "P1", "fast", 2, "lanes, band bound"))
         cases.append((interp, "P1", "fast", 2, "chunks"))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
