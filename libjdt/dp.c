@@ -718,19 +718,22 @@ int jdt_solve(const jdt_problem *p, const char *path,
                          : e && strcmp(e, "0") == 0 ? 0
                                                     : p->interp == JDT_INTERP_BILINEAR;
         const int nobound = e && strcmp(e, "0") == 0;
+        const int force = k && (strcmp(k, "runs") == 0 || strcmp(k, "both") == 0);
+        double share;
         c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                  !(k && strcmp(k, "nodes") == 0);
-        /* nearest: the run search in the rows it takes; where it takes
-         * nearly all (a sample), without the band bound, else over the
-         * band bound's survivors.  JDT_KERNEL=band leaves the run search
-         * out, JDT_KERNEL=runs the band bound, JDT_KERNEL=both keeps
-         * both. */
-        c.kg.runs = c.rows && !nobound && !(k && strcmp(k, "band") == 0);
+        /* the run search in the rows it takes: where it takes nearly
+         * all (of a sample), without the band bound, else over the band
+         * bound's survivors, and not at all where it takes none.
+         * JDT_KERNEL=band leaves the run search out, JDT_KERNEL=runs the
+         * band bound, JDT_KERNEL=both keeps both. */
+        share = c.rows && !nobound ? runs_share(&c) : 0.0;
+        c.kg.runs = c.rows && !nobound && !(k && strcmp(k, "band") == 0) &&
+                    (force || share > 0.0);
         c.cells = c.kg.runs && p->interp == JDT_INTERP_BILINEAR;
         c.band = c.rows && !nobound &&
                  !(c.kg.runs && ((k && strcmp(k, "runs") == 0) ||
-                                 (!(k && strcmp(k, "both") == 0) &&
-                                  runs_share(&c) >= 0.9)));
+                                 (!force && share >= 0.9)));
         c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }
