@@ -724,12 +724,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
                  !(k && strcmp(k, "nodes") == 0);
         /* the run search in the rows it takes: where it takes nearly
          * all (of a sample), without the band bound, else over the band
-         * bound's survivors, and not at all where it takes none.
+         * bound's survivors, and not at all where it takes few.
          * JDT_KERNEL=band leaves the run search out, JDT_KERNEL=runs the
          * band bound, JDT_KERNEL=both keeps both. */
         share = c.rows && !nobound ? runs_share(&c) : 0.0;
         c.kg.runs = c.rows && !nobound && !(k && strcmp(k, "band") == 0) &&
-                    (force || share > 0.0);
+                    (force || share >= 0.1);
         c.cells = c.kg.runs && p->interp == JDT_INTERP_BILINEAR;
         c.band = c.rows && !nobound &&
                  !(c.kg.runs && ((k && strcmp(k, "runs") == 0) ||
