@@ -704,9 +704,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
     }
     c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
     /* With AVX-512 the default is kern_rows_scan (a lane a node) with its
-     * band bound and, for nearest, the run search; JDT_PRUNE=0 drops every
-     * bound.  JDT_KERNEL=nodes takes the
-     * node-by-node chunk kernel instead (the previous default, kept for
+     * run search or the band bound or both (below); JDT_PRUNE=0 drops
+     * every bound.  JDT_KERNEL=nodes takes the node-by-node chunk kernel
+     * instead (an earlier default, kept for
      * tests and the benchmark), whose chunk pruning is on for bilinear and
      * off for nearest (its chunks cost less than the bound there; README
      * "Speed"); JDT_PRUNE=0/1 switches it.  Read once, before any thread

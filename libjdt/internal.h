@@ -166,7 +166,8 @@ typedef struct kern_grid {
     double hu;             /* tau3 step: tau[u] == tau[0] + u * hu */
     int32_t nu;            /* controls */
     /* kern_rows takes the run search (AVX-512 kernel; bilinear needs C)
-     * where it applies, else the band bound (B set) or no bound */
+     * in the rows where it applies, over the band bound's survivors if B
+     * is set; the other rows take the band bound (B set) or no bound */
     int runs;
     /* Cell minima of V_{k+1} for the run search with bilinear lookup:
      * C[i nw + j] = min V over nodes [i, i+1] x [j, j+1], i <= nth - 2,

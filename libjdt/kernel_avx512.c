@@ -2,7 +2,7 @@
  * kernel_avx512.c - the scans for x86-64 CPUs with AVX-512F and
  * AVX-512DQ: kern_scan (eight controls of one node a vector, the argmin
  * fused into the loop) and kern_rows (eight nodes a vector, a lane a
- * node, bounded by the band tables).
+ * node, bounded by the band tables or by the run search).
  *
  * Invariants (on top of kernel.c's):
  *  - Each lane computes the portable kernel's C expressions with the same
@@ -16,7 +16,9 @@
  *    of the whole interval.
  *  - Pruning (kern_grid.W set) skips only chunks whose every cost is
  *    provably > a cost already found (survivors()), so it never changes
- *    the minimum or which u of equal costs wins.
+ *    the minimum or which u of equal costs wins; kern_rows' bounds (the
+ *    band bound, the run search) drop only controls whose every cost is
+ *    provably > a cost found at a real control.
  *  - Built only where the compiler supports the target attribute; chosen
  *    at run time by kern_isa() (kernel.c) from the CPU's feature bits.
  */
@@ -25,7 +27,6 @@
 #if defined(JDT_HAVE_AVX512_KERNEL)
 #include <immintrin.h>
 #include <string.h>
-
 
 #define TGT __attribute__((target("avx512f,avx512dq,avx2")))
 /* the scan's pieces are inlined into each entry point, so that the node's
@@ -534,7 +535,13 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
     al = succ_index(s, tau_of(s, hid), nearest, &i_l, &j_l);
     VL = band_low(K, s, valid, nearest, i_f, j_f, i_m, j_m);
     VR = band_low(K, s, valid, nearest, i_m, j_m, i_l, j_l);
-    A = _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av));
+    /* |alpha| over [lo, hi], plus alpha's operands (tau3 - a0 may cancel):
+     * what P's rounding scales with */
+    A = _mm512_add_pd(
+        _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av)),
+        _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(fabs(K->tau[0]) + fabs(K->tau[K->nu - 1])),
+                                    _mm512_abs_pd(s->c.a0)),
+                      _mm512_abs_pd(s->c.ia1)));
     Pv = crit(av, &s->c);
     /* NaN (an operand of min/max's first place) gives the second */
     lo2 = _mm512_max_pd(alpha_end(s, R, av, half_width(s, Pv, A, b0, VL), -1), lod);
@@ -574,16 +581,17 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
  *     the bound LB = dt P at the control of its range nearest P's vertex
  *     + its node's V or cell's minimum (P is convex: no control of the
  *     range costs less).
- *  2. The exact cost `best` at a control of the box inside the run of the
- *     least bound (P's vertex clamped into it): an upper bound of the
- *     node's minimum.
+ *  2. The exact cost `best` at a control of the box at the run of the
+ *     least bound (P's vertex clamped into the run, then into the box):
+ *     an upper bound of the node's minimum.
  *  3. Every control that can reach or tie the minimum lies in a run whose
  *     LB is <= best (with margins far above the rounding of LB and of the
  *     lanes' costs): the hull of those runs, narrowed to the controls where
  *     dt P + (the least V of those runs) <= best, is what the scan takes. */
 
 /* The runs a lane group keeps for the second pass (at most RUNS_MAX:
- * runs_setup asks for runs of two controls or more). */
+ * runs_setup takes only rows with at most RUNS_MAX - 6 over the
+ * controls). */
 #define RUNS_MAX 64
 typedef struct runs_run {
     __m512d lb, fs, cb, v;
@@ -591,9 +599,10 @@ typedef struct runs_run {
 
 /* A row's constants for the run search: the positions' slopes per
  * control (the sign of 1/a1, sg) and their reciprocals; ok = 0 where it
- * does not apply (runs shorter than two controls). */
+ * does not apply (a successor that changes node more often than every
+ * other control, or more than RUNS_MAX - 6 runs). */
 typedef struct runs_row {
-    double bw, bt, ibw, ibt, mw, mt, sg;
+    double bw, bt, ibw, ibt, mw, mt, sg, tmag;
     int32_t cap; /* runs a lane can have over [lo - 1, hi + 1] */
     int ok;
 } runs_row;
@@ -615,6 +624,8 @@ static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
     r->mw = 3.0 * (fabs(K->wmin) + fabs(K->wmax)) * K->ihw + (double)K->nw;
     r->mt = (3.0 * (fabs(K->thmin) + fabs(K->thmax)) + 2.0 * wabs * K->dt) * K->ihth +
             (double)K->nth;
+    /* tau3's magnitude, which alpha's rounding scales with (with a0's) */
+    r->tmag = fabs(K->tau[0]) + fabs(K->tau[K->nu - 1]);
 }
 
 TGT INL __m512d rfloor(__m512d x)
@@ -628,8 +639,9 @@ TGT INL __m512d rceil(__m512d x)
 }
 
 /* Nearest: V_{k+1} at nodes (i, j) (integral doubles); bilinear: the
- * least V of cells (i, j) (K->C, the cells clamped to n - 2 as
- * axis_cell does); +inf off the grid. */
+ * least V of cells (i, j) (K->C; the cells clamped above to n - 2 as
+ * axis_cell does, since a position at n - 1 reads cell n - 2); +inf off
+ * the grid (below 0 too: those positions are outside the box). */
 TGT INL __m512d runs_node(const kern_grid *K, const scan *s, __mmask8 m,
                           __m512d i, __m512d j, int nearest)
 {
@@ -674,12 +686,15 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                                                    c->thmin), s->ihth);
     /* eps, in controls: 1e-11 of the magnitudes that the positions round
      * with (some 10^4 times their rounding) */
+    const __m512d tmag = _mm512_add_pd(_mm512_set1_pd(rr->tmag), _mm512_abs_pd(c->a0));
     const __m512d eps = _mm512_add_pd(
         _mm512_mul_pd(_mm512_set1_pd(1e-11),
                       _mm512_add_pd(_mm512_add_pd(
                                         _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(rr->mw), _mm512_abs_pd(Aw)), gw),
                                         _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(rr->mt), _mm512_abs_pd(At)), gt)),
-                                    _mm512_set1_pd((double)K->nu))),
+                                    /* alpha's operands, in controls */
+                                    _mm512_add_pd(_mm512_set1_pd((double)K->nu),
+                                                  _mm512_mul_pd(tmag, _mm512_set1_pd(K->ihu))))),
         _mm512_set1_pd(1e-9));
     const __m512d eps2 = _mm512_add_pd(eps, eps);
     /* the controls surely in the box: positions in [0, n - 1] */
@@ -704,8 +719,11 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d dc = _mm512_mul_pd(_mm512_mul_pd(c->dt, c->q2), _mm512_mul_pd(a1c, a1c));
     __m512d th2, w2;
     const __m512d af = step(tau_of(s, lod), c, &th2, &w2), al = step(tau_of(s, hid), c, &th2, &w2);
-    const __m512d A = _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)),
-                                    _mm512_abs_pd(av));
+    /* |alpha| over the controls, plus alpha's operands (tau3 - a0 may
+     * cancel): what P's rounding scales with */
+    const __m512d A = _mm512_add_pd(
+        _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av)),
+        _mm512_mul_pd(tmag, _mm512_abs_pd(c->ia1)));
     /* rounding of the costs, far inside: 1e-12 of their terms */
     const __m512d tM = _mm512_mul_pd(
         _mm512_set1_pd(1e-12),
@@ -713,10 +731,14 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                                                          _mm512_mul_pd(_mm512_abs_pd(c->q1), A)),
                                            _mm512_mul_pd(c->q2, _mm512_mul_pd(A, A)))));
     const __m512d rel = _mm512_set1_pd(4e-12);
-    /* lanes the search can take: finite constants, eps well under a control */
+    /* lanes the search can take: finite constants, eps well under a
+     * control, P's curvature over controls normal and its vertex within
+     * 2^50 controls (so that no bound is NaN) */
     const __mmask8 ok = (__mmask8)(valid &
         _mm512_cmp_pd_mask(eps, _mm512_set1_pd(0.25), _CMP_LT_OQ) &
-        _mm512_cmp_pd_mask(_mm512_sub_pd(uv, uv), s->zero, _CMP_EQ_OQ) &
+        _mm512_cmp_pd_mask(_mm512_abs_pd(uv), _mm512_set1_pd(0x1p50), _CMP_LT_OQ) &
+        _mm512_cmp_pd_mask(dc, _mm512_set1_pd(0x1p-1000), _CMP_GT_OQ) &
+        _mm512_cmp_pd_mask(dc, inf, _CMP_LT_OQ) &
         _mm512_cmp_pd_mask(_mm512_sub_pd(tM, tM), s->zero, _CMP_EQ_OQ));
     /* from control lo - 1 to hi + 1, so that the nodes of lo and hi are
      * among the runs */
@@ -755,7 +777,8 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         d = _mm512_sub_pd(xl, uv);
         LB = _mm512_add_pd(_mm512_add_pd(dv, _mm512_mul_pd(dc, _mm512_mul_pd(d, d))), Vr);
         LB = _mm512_mask_mov_pd(inf, _mm512_mask_cmp_pd_mask(act, fs, cb, _CMP_LE_OQ), LB);
-        Lmin = _mm512_min_pd(Lmin, LB);
+        /* a NaN bound (none expected) leaves Lmin as it is */
+        Lmin = _mm512_min_pd(LB, Lmin);
         run[it].lb = LB;
         run[it].fs = fs;
         run[it].cb = cb;
@@ -1013,8 +1036,9 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         __m512d lod, hid, vmin = s.inf, vidx = _mm512_set1_pd(-1.0);
         if (live) {
             /* every live lane scans the union of the lanes' intervals:
-             * the controls past its own cost more than b0, so they change
-             * neither its minimum nor which index reaches it */
+             * the controls past its own cost more than its U (b0, or the
+             * run search's cost), so they change neither its minimum nor
+             * which index reaches it */
             const int32_t klo = (int32_t)_mm512_mask_reduce_min_pd(live, l2);
             const int32_t khi = (int32_t)_mm512_mask_reduce_max_pd(live, h2);
             __m512d P, x, y;

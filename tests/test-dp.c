@@ -356,23 +356,36 @@ START_TEST(scratch_mapping_same_bytes)
     long la, lb;
     DIR *d;
     struct dirent *de;
-    int files = 0;
-    jdt_problem_preset(&p, "paper", NULL);
-    p.grid.theta3.n = 741;
-    p.grid.stages = 12;
-    p.terminal_tol = 1.0;
+    int files = 0, m;
+    /* the defaults, and the run search with and without the band bound
+     * (bilinear: with the cell minima), on the paper's grid shape and on a
+     * coarse one where the run search takes rows */
+    static const char *const kern[3] = {NULL, "both", "runs"};
     snprintf(pa, sizeof pa, "%s/mem.jdtp", tmpdir);
     snprintf(pb, sizeof pb, "%s/map.jdtp", tmpdir);
-    unsetenv("JDT_SCRATCH_MIN");
-    ck_assert_int_eq(jdt_solve(&p, pa, NULL, NULL, NULL), JDT_OK);
-    setenv("JDT_SCRATCH_MIN", "1", 1);
-    ck_assert_int_eq(jdt_solve(&p, pb, NULL, NULL, NULL), JDT_OK);
-    unsetenv("JDT_SCRATCH_MIN");
-    ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
-    ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
-    ck_assert(la == lb && memcmp(a, b, (size_t)la) == 0);
-    free(a);
-    free(b);
+    for (m = 0; m < 6; m++) {
+        jdt_problem_preset(&p, "paper", NULL);
+        p.grid.theta3.n = m < 3 ? 741 : 149;
+        p.grid.dtheta3.n = m < 3 ? 101 : 21;
+        p.grid.stages = 12;
+        p.terminal_tol = 1.0;
+        unsetenv("JDT_KERNEL");
+        if (kern[m % 3])
+            setenv("JDT_KERNEL", kern[m % 3], 1);
+        unsetenv("JDT_SCRATCH_MIN");
+        ck_assert_int_eq(jdt_solve(&p, pa, NULL, NULL, NULL), JDT_OK);
+        setenv("JDT_SCRATCH_MIN", "1", 1);
+        ck_assert_int_eq(jdt_solve(&p, pb, NULL, NULL, NULL), JDT_OK);
+        unsetenv("JDT_SCRATCH_MIN");
+        unsetenv("JDT_KERNEL");
+        ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
+        ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
+        ck_assert_msg(la == lb && memcmp(a, b, (size_t)la) == 0,
+                      "grid %d, kernel %s: the scratch mapping changes the bytes",
+                      m / 3, kern[m % 3] ? kern[m % 3] : "default");
+        free(a);
+        free(b);
+    }
     d = opendir(tmpdir);
     ck_assert_ptr_nonnull(d);
     while ((de = readdir(d)))
@@ -428,8 +441,8 @@ END_TEST
  * control, on random grids where controls hit the bounds, successors leave
  * the box and part of the box is infeasible. */
 /* Fast-path variants: 0 the defaults (on AVX-512, a lane a node with the
- * band bound and, nearest, the run search), 1 the portable kernel, 2 a
- * lane a node without any bound, 3 the node-by-node AVX-512 kernel
+ * run search and/or the band bound as dp.c picks), 1 the portable kernel,
+ * 2 a lane a node without any bound, 3 the node-by-node AVX-512 kernel
  * (chunks) with its default pruning, 4 the same with its pruning the other
  * way round for this lookup, 5 the band bound alone, 6 the run search
  * alone, 7 the run search over the band bound's survivors. */
@@ -459,7 +472,7 @@ static void set_kernel(int kern, int interp)
 
 static void fast_vs_reference(int interp, int n)
 {
-    int m, solved = 0;
+    int m, solved = 0, coarse = 0;
     for (m = 0; m < n; m++) {
         jdt_problem p;
         jdt_solve_options o;
@@ -522,6 +535,7 @@ static void fast_vs_reference(int interp, int n)
             ck_assert_int_eq(ra, rb);
             if (ra == JDT_OK) {
                 solved += kern == 0;
+                coarse += kern == 0 && m % 3 == 2;
                 ck_assert_int_eq(test_read_file(pa, &a, &la), 0);
                 ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
                 ck_assert_int_eq(la, lb);
@@ -537,9 +551,11 @@ static void fast_vs_reference(int interp, int n)
         unlink(pa);
         unlink(pb);
     }
-    fprintf(stderr, "fast vs reference (%s): %d problems, %d solvable\n",
-            interp ? "bilinear" : "nearest", n, solved);
+    fprintf(stderr, "fast vs reference (%s): %d problems, %d solvable, %d of them "
+                    "coarse\n",
+            interp ? "bilinear" : "nearest", n, solved, coarse);
     ck_assert_int_gt(solved, n / 4);
+    ck_assert_int_gt(coarse, n / 20);
 }
 
 START_TEST(fast_equals_reference_nearest) { fast_vs_reference(0, 120); }

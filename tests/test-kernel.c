@@ -386,7 +386,8 @@ static void rows_rounds(int nround, int edges)
     static double V[NTH * NW], BB[2 * NTH * NW], CC[NTH * NW], tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0;
-    long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, edge = 0;
+    long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
+              edge = 0;
     for (round = 0; round < nround; round++) {
         const int exact = edges || round % 2 == 0;
         kern_grid K;
@@ -450,8 +451,13 @@ static void rows_rounds(int nround, int edges)
         }
         band_min(V, NTH, NW, K.brows, KERN_BAND_COLS, B);
         band_min(V, NTH, NW, K.brows, KERN_BAND_NARROW, Bn);
-        /* the cells' minima (the bilinear run search's), by definition */
+        /* the cells' minima (the bilinear run search's), by definition;
+         * dp.c leaves the last row and column unwritten: +inf there, so
+         * that a read of them is caught */
         band_min(V, NTH, NW, 2, 2, CC);
+        for (u = 0; u < NTH * NW; u++)
+            if (u / NW == NTH - 1 || u % NW == NW - 1)
+                CC[u] = INFINITY;
         K.Vmin = INFINITY;
         for (u = 0; u < NTH * NW; u++)
             K.Vmin = V[u] < K.Vmin ? V[u] : K.Vmin;
@@ -527,8 +533,8 @@ static void rows_rounds(int nround, int edges)
                 break;
             K.isa = isa ? KERN_ISA_AVX512 : KERN_ISA_PORTABLE;
             /* band 0: no bound; 1: the band bound; 2: the run search over
-             * the band bound's survivors (nearest; the band bound alone in
-             * rows it does not take); 3: the run search alone */
+             * the band bound's survivors (the band bound alone in rows it
+             * does not take); 3: the run search alone (no bound there) */
             for (band = 0; band < 4; band++) {
                 K.B = band == 1 || band == 2 ? B : NULL;
                 K.Bn = K.B ? Bn : NULL;
@@ -587,6 +593,9 @@ static void rows_rounds(int nround, int edges)
                         } else if (band == 2) {
                             inbox_r += hi[t] - lo[t] + 1;
                             surv_r += h2 >= l2 ? h2 - l2 + 1 : 0;
+                        } else {
+                            inbox_a += hi[t] - lo[t] + 1;
+                            surv_a += h2 >= l2 ? h2 - l2 + 1 : 0;
                         }
                         /* every finite cost <= U (the minimum's among
                          * them) survives */
@@ -622,22 +631,27 @@ static void rows_rounds(int nround, int edges)
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
     if (edges) {
-        fprintf(stderr, "kernel: %lld controls of the run search's rows a rounding "
-                        "away from a change of node\n", edge);
+        fprintf(stderr, "kernel: %lld controls of these rows a rounding away from a "
+                        "change of node or cell\n", edge);
         if (kern_isa() == KERN_ISA_AVX512)
             ck_assert_int_gt(edge, nround);
         return;
     }
     if (kern_isa() == KERN_ISA_AVX512) {
-        fprintf(stderr, "kernel: the run search took %d of %d rows; %.1f%% "
-                        "of their intervals' controls survive it\n",
+        fprintf(stderr, "kernel: the run search takes %d of %d rows; %.1f%% of the "
+                        "intervals' controls survive it over the band bound, "
+                        "%.1f%% alone\n",
                 runs_rows, near_rows,
-                inbox_r ? 100.0 * (double)surv_r / (double)inbox_r : 0.0);
+                inbox_r ? 100.0 * (double)surv_r / (double)inbox_r : 0.0,
+                inbox_a ? 100.0 * (double)surv_a / (double)inbox_a : 0.0);
         ck_assert_int_gt(runs_rows, near_rows / 4);
-        /* it prunes more than the band bound */
+        /* it prunes more than the band bound, over it and alone */
         if (!(surv_r * inbox_w < surv_w * inbox_r))
             ck_abort_msg("run search: %lld of %lld controls survive, band bound %lld "
                          "of %lld", surv_r, inbox_r, surv_w, inbox_w);
+        if (!(surv_a * inbox_w < surv_w * inbox_a))
+            ck_abort_msg("run search alone: %lld of %lld controls survive, band bound "
+                         "%lld of %lld", surv_a, inbox_a, surv_w, inbox_w);
         ck_assert_int_gt(ties, nround / 6);
         /* the bound prunes */
         if (!(surv_w < inbox_w * 7 / 10))
