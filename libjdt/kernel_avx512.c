@@ -858,6 +858,20 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     }
 }
 
+/* The minimum of two running minima a and b (each of controls in
+ * increasing order) into *vmin, *vidx: b wins where lower, or equal with a
+ * lower index (an index of -1: none). */
+TGT INL void merge2(const scan *s, __m512d amin, __m512d aidx, __m512d bmin,
+                    __m512d bidx, __m512d *vmin, __m512d *vidx)
+{
+    const __mmask8 lt = _mm512_cmp_pd_mask(bmin, amin, _CMP_LT_OQ) |
+                        (_mm512_cmp_pd_mask(bmin, amin, _CMP_EQ_OQ) &
+                         _mm512_cmp_pd_mask(bidx, aidx, _CMP_LT_OQ) &
+                         _mm512_cmp_pd_mask(bidx, s->zero, _CMP_GE_OQ));
+    *vmin = _mm512_mask_mov_pd(amin, lt, bmin);
+    *vidx = _mm512_mask_mov_pd(aidx, lt, bidx);
+}
+
 /* Controls klo..khi in increasing order for the lanes in live: the strict
  * < keeps the first of equal costs. */
 TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
@@ -869,7 +883,6 @@ TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
     __m512d kd = _mm512_set1_pd((double)klo);
     const __m512d two = _mm512_set1_pd(2.0), one = s->one;
     int32_t k;
-    __mmask8 lt;
     for (k = klo; k + 1 <= khi; k += 2) {
         const __m512d ca = cost_of(s, _mm512_set1_pd(s->tau[k]), live, nearest, boxed);
         const __m512d cb = cost_of(s, _mm512_set1_pd(s->tau[k + 1]), live, nearest, boxed);
@@ -887,13 +900,7 @@ TGT INL void rows_loop(const scan *s, __mmask8 live, int32_t klo, int32_t khi,
         amin = _mm512_mask_mov_pd(amin, la, ca);
         aidx = _mm512_mask_mov_pd(aidx, la, kd);
     }
-    /* b wins where lower, or equal with a lower index (a's -1: none) */
-    lt = _mm512_cmp_pd_mask(bmin, amin, _CMP_LT_OQ) |
-         (_mm512_cmp_pd_mask(bmin, amin, _CMP_EQ_OQ) &
-          _mm512_cmp_pd_mask(bidx, aidx, _CMP_LT_OQ) &
-          _mm512_cmp_pd_mask(bidx, s->zero, _CMP_GE_OQ));
-    *vmin = _mm512_mask_mov_pd(amin, lt, bmin);
-    *vidx = _mm512_mask_mov_pd(aidx, lt, bidx);
+    merge2(s, amin, aidx, bmin, bidx, vmin, vidx);
 }
 
 /* Each lane in live its own controls l2..h2 (integral doubles), in
@@ -907,7 +914,6 @@ TGT INL void lanes_loop(const scan *s, __mmask8 live, __m512d l2, __m512d h2,
     __m512d u = l2;
     const __m512d one = s->one;
     int32_t k;
-    __mmask8 lt;
     for (k = 0; k + 1 < steps; k += 2) {
         const __m512d u1 = _mm512_add_pd(u, one);
         const __mmask8 ma = _mm512_mask_cmp_pd_mask(live, u, h2, _CMP_LE_OQ);
@@ -929,12 +935,7 @@ TGT INL void lanes_loop(const scan *s, __mmask8 live, __m512d l2, __m512d h2,
         amin = _mm512_mask_mov_pd(amin, la, ca);
         aidx = _mm512_mask_mov_pd(aidx, la, u);
     }
-    lt = _mm512_cmp_pd_mask(bmin, amin, _CMP_LT_OQ) |
-         (_mm512_cmp_pd_mask(bmin, amin, _CMP_EQ_OQ) &
-          _mm512_cmp_pd_mask(bidx, aidx, _CMP_LT_OQ) &
-          _mm512_cmp_pd_mask(bidx, s->zero, _CMP_GE_OQ));
-    *vmin = _mm512_mask_mov_pd(amin, lt, bmin);
-    *vidx = _mm512_mask_mov_pd(aidx, lt, bidx);
+    merge2(s, amin, aidx, bmin, bidx, vmin, vidx);
 }
 
 /* The lanes of nodes t0..t0+7 of R to scan: in the row, and of kind 1. */
