@@ -679,6 +679,111 @@ START_TEST(runs_at_rounding_edges)
 }
 END_TEST
 
+/* Two crossings at one control: on a binary grid, control 40's successor
+ * lies exactly on a half-integer of both axes (positions 4.5 and 16.5),
+ * and a few ulps off it the lookup reads any of the four nodes around.
+ * One of them at a time holds the lowest V (P is flat), so where the
+ * lookup reads a corner that the run search passes only in its short run
+ * between the two crossings (the two orders' corners), control 40 is the
+ * unique minimum and the kernel must keep it. */
+START_TEST(runs_corner_nodes)
+{
+    enum { NTH = 9, NW = 33, NU = 81, U = 40 };
+    static double V[NTH * NW], tau[NU], out[NU];
+    int trial, corners = 0, checked = 0;
+    if (kern_isa() != KERN_ISA_AVX512) {
+        fprintf(stderr, "kernel: no AVX-512 kernel here: the corner test not run\n");
+        return;
+    }
+    for (trial = 0; trial < rounds(20000); trial++) {
+        kern_grid K;
+        kern_rows R;
+        kern_node nd;
+        double w, a0, q0 = 0.0, q1 = 0.0, best, work[3 * 8], bb, x, y;
+        int32_t lo = 0, hi = NU - 1, arg, u, ci, cj, b, low;
+        memset(&K, 0, sizeof K);
+        K.interp = JDT_INTERP_NEAREST;
+        K.thmin = -8.0;
+        K.thmax = 8.0;
+        K.wmin = -16.0;
+        K.wmax = 16.0;
+        K.ihth = 0.5;
+        K.ihw = 1.0;
+        K.nth = NTH;
+        K.nw = NW;
+        K.nu = NU;
+        K.dt = 0.5;
+        K.half_dt2 = 0.125;
+        K.idt = 2.0;
+        K.ihalf_dt2 = 8.0;
+        for (u = 0; u < NU; u++)
+            tau[u] = -10.0 + (double)u * 0.25;
+        K.tau = tau;
+        K.ihu = 4.0;
+        K.hu = 0.25;
+        K.isa = KERN_ISA_AVX512;
+        K.runs = 1;
+        /* alpha(40) = 0: positions (th + w/2 + 8)/2 = 4.5, w + 16 = 16.5;
+         * moved by about the positions' ulps (2e-15 and 4e-15) or less,
+         * each axis its own way */
+        R.th = 0.75 + ldexp((double)(int)urand(-4, 5), -(int)urand(47, 54));
+        w = 0.5 + ldexp((double)(int)urand(-4, 5), -(int)urand(47, 54));
+        a0 = ldexp((double)(int)urand(-4, 5), -(int)urand(45, 54));
+        R.inv_a1 = 1.0;
+        R.inv_A1 = 4.0;
+        R.q2 = 1e-40;
+        R.w = &w;
+        R.a0 = &a0;
+        R.q0 = &q0;
+        R.q1 = &q1;
+        R.lo = &lo;
+        R.hi = &hi;
+        R.kind = NULL;
+        R.n = 1;
+        R.work = work;
+        /* the node control 40 reads, as the rule rounds */
+        {
+            const double alpha = (tau[U] - a0) * R.inv_a1;
+            x = (R.th + w * K.dt + alpha * K.half_dt2 - K.thmin) * K.ihth;
+            y = (w + alpha * K.dt - K.wmin) * K.ihw;
+            ci = (int32_t)(x + 0.5);
+            cj = (int32_t)(y + 0.5);
+        }
+        /* one of the four nodes around the corner low, a node that
+         * controls 64 to 71 read halfway (a run search that misses the low
+         * node finds this one and drops the others), the rest high */
+        low = (int)urand(0, 4);
+        for (u = 0; u < NTH * NW; u++)
+            V[u] = 8.0;
+        V[(4 + low / 2) * NW + 16 + low % 2] = 0.0;
+        V[5 * NW + 20] = 4.0;
+        best = -7.0;
+        arg = -7;
+        kern_rows_scan(&K, V, &R, &best, &arg, out);
+        nd.th = R.th;
+        nd.w = w;
+        nd.a0 = a0;
+        nd.inv_a1 = R.inv_a1;
+        nd.q[0] = q0;
+        nd.q[1] = q1;
+        nd.q[2] = R.q2;
+        b = oracle(&K, V, &nd, lo, hi, &bb);
+        if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
+            ck_abort_msg("trial %d: th %a w %a a0 %a, low node %d, control 40 reads (%d, "
+                         "%d): index %d cost %.17g, rule %d %.17g",
+                         trial, R.th, w, a0, low, ci, cj, arg, best, b, bb);
+        checked++;
+        /* the lookup at the corner reads one axis's next node only */
+        corners += (ci == 5) != (cj == 17) && ci == 4 + low / 2 && cj == 16 + low % 2 &&
+                   b == U;
+    }
+    fprintf(stderr, "kernel: %d corner rows, %d with the unique minimum at a corner node "
+                    "the run search meets only between two crossings\n",
+            checked, corners);
+    ck_assert_int_gt(corners, 0);
+}
+END_TEST
+
 /* dp.c's band tables (kern_band, row by row) equal the definition. */
 START_TEST(band_rows_match_definition)
 {
@@ -830,6 +935,7 @@ int main(void)
     tcase_add_test(tc, window_rows_match_definition);
     tcase_add_test(tc, rows_match_rule);
     tcase_add_test(tc, runs_at_rounding_edges);
+    tcase_add_test(tc, runs_corner_nodes);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, intervals_hold_every_inbox_control);
     tcase_add_test(tc, crc32c_same_everywhere);
