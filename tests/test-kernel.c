@@ -48,6 +48,19 @@ static double blend(double a, double b, double fr)
     return (1.0 - fr) * a + fr * b;
 }
 
+/* The box of a kernel grid: theta3 [thmin, thmax] with 1 / step ihth,
+ * dtheta3 [wmin, wmax] with ihw. */
+static void set_box(kern_grid *K, double thmin, double thmax, double ihth,
+                    double wmin, double wmax, double ihw)
+{
+    K->thmin = thmin;
+    K->thmax = thmax;
+    K->ihth = ihth;
+    K->wmin = wmin;
+    K->wmax = wmax;
+    K->ihw = ihw;
+}
+
 /* The rule, scalar and branchy, independent of kernel.c's loops. */
 static int32_t oracle(const kern_grid *K, const double *V, const kern_node *n,
                       int32_t lo, int32_t hi, double *best)
@@ -211,12 +224,7 @@ START_TEST(prune_keeps_exact_ties)
         double ba, bb, bu;
         for (u = 0; u < NTH * NW; u++)
             V[u] = (double)(int)urand(0, 3);
-        K.thmin = -1.0;
-        K.thmax = 1.0;
-        K.wmin = -8.0;
-        K.wmax = 8.0;
-        K.ihth = 4.0;
-        K.ihw = 1.0;
+        set_box(&K, -1.0, 1.0, 4.0, -8.0, 8.0, 1.0);
         K.dt = urand(0, 1) < 0.5 ? 0.125 : 0.0625;
         K.half_dt2 = 0.5 * K.dt * K.dt;
         K.nth = NTH;
@@ -703,12 +711,7 @@ START_TEST(runs_corner_nodes)
         int32_t lo = 0, hi = NU - 1, arg, u, ci, cj, b, low;
         memset(&K, 0, sizeof K);
         K.interp = JDT_INTERP_NEAREST;
-        K.thmin = -8.0;
-        K.thmax = 8.0;
-        K.wmin = -16.0;
-        K.wmax = 16.0;
-        K.ihth = 0.5;
-        K.ihw = 1.0;
+        set_box(&K, -8.0, 8.0, 0.5, -16.0, 16.0, 1.0);
         K.nth = NTH;
         K.nw = NW;
         K.nu = NU;
