@@ -97,12 +97,22 @@ START_TEST(sigkill_and_resume)
     char out[300], ref[300], part[300], ck[300];
     int round, resumed_rounds = 0, killed = 0, finished = 0, resumed = -2;
     unsigned seed = 12345;
+    double ref_ms;
     problem(&p);
     paths(out, ref, part, ck, sizeof out);
     jdt_solve_options_init(&o);
     o.threads = 1;
     o.checkpoint_s = -1.0; /* the uninterrupted reference: no checkpoints */
-    ck_assert_int_eq(jdt_solve(&p, ref, &o, NULL, NULL), JDT_OK);
+    {
+        /* its time sets the kill times, so that the rounds make progress
+         * on a slow or loaded machine (a sanitizer build, tests running
+         * beside) as on a fast one */
+        struct timespec t0, t1;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        ck_assert_int_eq(jdt_solve(&p, ref, &o, NULL, NULL), JDT_OK);
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        ref_ms = (double)(t1.tv_sec - t0.tv_sec) * 1e3 + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-6;
+    }
     for (round = 0; round < 12 && !finished; round++) {
         int fds[2], st, v = -2;
         pid_t pid;
@@ -136,7 +146,12 @@ START_TEST(sigkill_and_resume)
         }
         close(fds[1]);
         seed = seed * 1103515245u + 12345u;
-        ms = 30 + (long)((seed >> 8) % 400u);
+        /* 3% to 18% of the uninterrupted solve (30 to 430 ms before this
+         * scaling: too short once, under load, for any round to finish a
+         * stage); at least 30 ms */
+        ms = (long)(ref_ms * (0.03 + 0.15 * (double)((seed >> 8) % 1000u) / 1000.0));
+        if (ms < 30)
+            ms = 30;
         sleep_ms(ms);
         kill(pid, SIGKILL);
         ck_assert_int_eq(waitpid(pid, &st, 0), pid);
