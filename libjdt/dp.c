@@ -495,9 +495,8 @@ static void build_cells(dp_ctx *c, const double *V, int threads)
     c->kg.C = c->cmin;
 }
 
-/* The share of rows the run search takes (kernel_avx512.c runs_setup: a
- * successor changes node at most every other control, and at most 58
- * times over the controls), in a sample: 17 theta3 nodes at 5 times. */
+/* The share of rows the run search takes (kern_runs_take), in a sample:
+ * 17 theta3 nodes at 5 times. */
 static double runs_share(const dp_ctx *c)
 {
     const double per = c->hu * (c->dt / c->hw + c->half_dt2 / c->hth);
@@ -507,12 +506,10 @@ static double runs_share(const dp_ctx *c)
         for (m = 0; m <= 16; m++) {
             const int32_t i = (int32_t)((int64_t)(c->nth - 1) * m / 16);
             task_row r;
-            double b;
             if (!task_row_eval(&c->task, t, axis_node(c->ath, c->hth, i), &r))
                 continue;
-            b = per / fabs(r.a1);
             seen++;
-            ok += b <= 0.5 && (double)(c->nu + 1) * b + 6.0 <= 64.0;
+            ok += kern_runs_take(per / fabs(r.a1), c->nu);
         }
     }
     return seen ? (double)ok / (double)seen : 0.0;
@@ -718,7 +715,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
                          : e && strcmp(e, "0") == 0 ? 0
                                                     : p->interp == JDT_INTERP_BILINEAR;
         const int nobound = e && strcmp(e, "0") == 0;
-        const int force = k && (strcmp(k, "runs") == 0 || strcmp(k, "both") == 0);
+        const int only_runs = k && strcmp(k, "runs") == 0;
+        const int force = only_runs || (k && strcmp(k, "both") == 0);
         double share;
         c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                  !(k && strcmp(k, "nodes") == 0);
@@ -732,8 +730,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
                     (force || share >= 0.1);
         c.cells = c.kg.runs && p->interp == JDT_INTERP_BILINEAR;
         c.band = c.rows && !nobound &&
-                 !(c.kg.runs && ((k && strcmp(k, "runs") == 0) ||
-                                 (!force && share >= 0.9)));
+                 !(c.kg.runs && (only_runs || (!force && share >= 0.9)));
         c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }

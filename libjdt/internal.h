@@ -184,6 +184,17 @@ typedef struct kern_grid {
 #define KERN_BAND_COLS 16
 #define KERN_BAND_NARROW 4
 
+/* The rows the run search takes (kernel_avx512.c): where a node's
+ * successor changes node (or cell) at most every other control, b <= 1/2
+ * times a control, and its walk over nu + 1 controls stays within
+ * KERN_RUNS_MAX runs (6 to spare).  dp.c samples rows with it to choose
+ * the bounds. */
+#define KERN_RUNS_MAX 64
+static inline int kern_runs_take(double b, int32_t nu)
+{
+    return b <= 0.5 && (double)(nu + 1) * b + 6.0 <= (double)KERN_RUNS_MAX;
+}
+
 /* The window of kern_grid.W for a lookup mode: every node one control's
  * successor reads lies in a window from the cell (bilinear) or node
  * (nearest) index of its position on each axis. */

@@ -589,18 +589,15 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
  *     lanes' costs): the hull of those runs, narrowed to the controls where
  *     dt P + (the least V of those runs) <= best, is what the scan takes. */
 
-/* The runs a lane group keeps for the second pass (at most RUNS_MAX:
- * runs_setup takes only rows with at most RUNS_MAX - 6 over the
- * controls). */
-#define RUNS_MAX 64
+/* The runs a lane group keeps for the second pass (at most
+ * KERN_RUNS_MAX: runs_setup takes only rows that kern_runs_take). */
 typedef struct runs_run {
     __m512d lb, fs, cb, v;
 } runs_run;
 
 /* A row's constants for the run search: the positions' slopes per
  * control (the sign of 1/a1, sg) and their reciprocals; ok = 0 where it
- * does not apply (a successor that changes node more often than every
- * other control, or more than RUNS_MAX - 6 runs). */
+ * does not apply (kern_runs_take). */
 typedef struct runs_row {
     double bw, bt, ibw, ibt, mw, mt, sg, tmag;
     int32_t cap; /* runs a lane can have over [lo - 1, hi + 1] */
@@ -614,9 +611,7 @@ static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
     r->bw = K->dt * a * K->ihw;
     r->bt = K->half_dt2 * a * K->ihth;
     r->sg = R->inv_a1 > 0.0 ? 1.0 : -1.0;
-    r->ok = r->bw != 0.0 && r->bt != 0.0 && fabs(r->bw) + fabs(r->bt) <= 0.5 &&
-            isfinite(r->bw + r->bt) &&
-            (double)(K->nu + 1) * (fabs(r->bw) + fabs(r->bt)) + 6.0 <= (double)RUNS_MAX;
+    r->ok = r->bw != 0.0 && r->bt != 0.0 && kern_runs_take(fabs(r->bw) + fabs(r->bt), K->nu);
     r->cap = r->ok ? (int32_t)((double)(K->nu + 1) * (fabs(r->bw) + fabs(r->bt))) + 6 : 0;
     r->ibw = 1.0 / r->bw;
     r->ibt = 1.0 / r->bt;
@@ -752,7 +747,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     __mmask8 act = ok, lastw = 0;
     int32_t it, r, cap;
     /* the runs' bounds, V and ranges, kept for the second pass */
-    runs_run run[RUNS_MAX];
+    runs_run run[KERN_RUNS_MAX];
     cap = ok ? rr->cap : 0;
     /* pass 1: the runs in increasing control order, and the least bound */
     for (it = 0; act && it < cap; it++) {

@@ -554,12 +554,10 @@ static void rows_rounds(int nround, int edges)
                 }
                 kern_rows_scan(&K, V, &R, best, arg, out);
                 if (isa == 1 && band == 2) {
-                    /* rows the run search takes (its condition: successors
-                     * change node at most every other control) */
+                    /* rows the run search takes */
                     const double bw = K.dt * hu * R.inv_a1 * K.ihw;
                     const double bt = K.half_dt2 * hu * R.inv_a1 * K.ihth;
-                    runs_rows += fabs(bw) + fabs(bt) <= 0.5 &&
-                                 (NU + 1) * (fabs(bw) + fabs(bt)) + 6.0 <= 64.0;
+                    runs_rows += kern_runs_take(fabs(bw) + fabs(bt), NU);
                     near_rows++;
                 }
                 for (t = 0; t < n; t++) {
