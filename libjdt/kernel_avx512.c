@@ -772,34 +772,30 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         d = _mm512_sub_pd(xl, uv);
         LB = _mm512_add_pd(_mm512_add_pd(dv, _mm512_mul_pd(dc, _mm512_mul_pd(d, d))), Vr);
         LB = _mm512_mask_mov_pd(inf, _mm512_mask_cmp_pd_mask(act, fs, cb, _CMP_LE_OQ), LB);
-        /* a NaN bound (none expected) leaves Lmin as it is */
-        Lmin = _mm512_min_pd(LB, Lmin);
+        {
+            /* the first run of the least bound (strict <; a NaN bound,
+             * none expected, leaves it as it is) */
+            const __mmask8 lt = _mm512_cmp_pd_mask(LB, Lmin, _CMP_LT_OQ);
+            Lmin = _mm512_mask_mov_pd(Lmin, lt, LB);
+            mfs = _mm512_mask_mov_pd(mfs, lt, fs);
+            mcb = _mm512_mask_mov_pd(mcb, lt, cb);
+        }
         run[it].lb = LB;
         run[it].fs = fs;
         run[it].cb = cb;
         run[it].v = Vr;
-        /* the next run */
-        nbw = _mm512_mask_add_pd(nbw, mw, nbw, gw);
-        jd = _mm512_mask_add_pd(jd, mw, jd, sg);
-        nbt = _mm512_mask_add_pd(nbt, (__mmask8)~mw, nbt, gt);
-        id = _mm512_mask_add_pd(id, (__mmask8)~mw, id, sg);
+        /* the next run: the sums off the loop's chain, then selects */
+        nbw = _mm512_mask_mov_pd(nbw, mw, _mm512_add_pd(nbw, gw));
+        jd = _mm512_mask_mov_pd(jd, mw, _mm512_add_pd(jd, sg));
+        nbt = _mm512_mask_mov_pd(_mm512_add_pd(nbt, gt), mw, nbt);
+        id = _mm512_mask_mov_pd(_mm512_add_pd(id, sg), mw, id);
         lastw = mw;
         s0 = e;
         fs = fa;
         act = _mm512_mask_cmp_pd_mask(act, e, x1, _CMP_LT_OQ);
     }
-    {
-        /* the (first) run of the least bound */
-        __mmask8 found = 0;
-        for (r = 0; r < it; r++) {
-            const __mmask8 at = (__mmask8)(_mm512_cmp_pd_mask(run[r].lb, Lmin, _CMP_EQ_OQ) & ~found);
-            mfs = _mm512_mask_mov_pd(mfs, at, run[r].fs);
-            mcb = _mm512_mask_mov_pd(mcb, at, run[r].cb);
-            found |= at;
-        }
-        /* P's vertex clamped into that run's controls */
-        xm = _mm512_min_pd(_mm512_max_pd(ru, mfs), mcb);
-    }
+    /* P's vertex clamped into the controls of the run of the least bound */
+    xm = _mm512_min_pd(_mm512_max_pd(ru, mfs), mcb);
     {
         /* lanes the search finished */
         const __mmask8 done = (__mmask8)(ok & ~act);
@@ -1028,8 +1024,15 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         const __m512d l2 = _mm512_loadu_pd(wl + t0), h2 = _mm512_loadu_pd(wh + t0);
-        const __mmask8 live = (__mmask8)(valid & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
-        __m512d lod, hid, vmin = s.inf, vidx = _mm512_set1_pd(-1.0);
+        const __m512d u = _mm512_loadu_pd(wu + t0);
+        /* a lane whose one surviving control is the one its finite U was
+         * costed at (both bounds put that control in [l2, h2]): U is its
+         * minimum, with the same operations as a scan's */
+        const __mmask8 one = (__mmask8)(valid & _mm512_cmp_pd_mask(l2, h2, _CMP_EQ_OQ) &
+                                        _mm512_cmp_pd_mask(u, s.inf, _CMP_LT_OQ));
+        const __mmask8 live = (__mmask8)(valid & ~one & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
+        __m512d lod, hid, vmin = _mm512_mask_mov_pd(s.inf, one, u),
+                          vidx = _mm512_mask_mov_pd(_mm512_set1_pd(-1.0), one, l2);
         if (live) {
             /* every live lane scans the union of the lanes' intervals:
              * the controls past its own cost more than its U (b0, or the
