@@ -656,6 +656,24 @@ TGT INL __m512d runs_node(const kern_grid *K, const scan *s, __mmask8 m,
         s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), K->C, 8);
 }
 
+/* runs_node by integer indices i, j and the flat index k = i nw + j
+ * (int64 lanes, the same integers): the unsigned compares take negative
+ * indices as off the grid too. */
+TGT INL __m512d runs_node_q(const kern_grid *K, const scan *s, __mmask8 m,
+                            __m512i i, __m512i j, __m512i k, __m512i top_i,
+                            __m512i top_j, int nearest)
+{
+    m = _mm512_mask_cmp_epu64_mask(m, i, top_i, _MM_CMPINT_LE);
+    m = _mm512_mask_cmp_epu64_mask(m, j, top_j, _MM_CMPINT_LE);
+    if (nearest)
+        return _mm512_mask_i64gather_pd(s->inf, m, k, s->V, 8);
+    /* bilinear: a position at n - 1 reads cell n - 2 */
+    k = _mm512_mask_sub_epi64(k, _mm512_cmp_epi64_mask(i, top_i, _MM_CMPINT_EQ), k, s->nwq);
+    k = _mm512_mask_sub_epi64(k, _mm512_cmp_epi64_mask(j, top_j, _MM_CMPINT_EQ), k,
+                              _mm512_set1_epi64(1));
+    return _mm512_mask_i64gather_pd(s->inf, m, k, K->C, 8);
+}
+
 /* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
  * their controls [lod, hid]. */
 TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
@@ -742,6 +760,13 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), h0));
     __m512d nbw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(jd, hs), Aw), iBw);
     __m512d nbt = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(id, hs), At), iBt);
+    /* the node indices as integers too, and the flat index: the loop
+     * steps them with integer adds */
+    __m512i ii = _mm512_cvttpd_epi64(id), jj = _mm512_cvttpd_epi64(jd);
+    __m512i kk = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(id, s->nwd), jd));
+    const __m512i sgq = _mm512_set1_epi64(rr->sg > 0.0 ? 1 : -1);
+    const __m512i sgnq = _mm512_set1_epi64(rr->sg > 0.0 ? (long long)K->nw : -(long long)K->nw);
+    const __m512i top_i = _mm512_set1_epi64(K->nth - 1), top_j = _mm512_set1_epi64(K->nw - 1);
     __m512d s0 = x0, fs = rceil(_mm512_sub_pd(x0, eps));
     __m512d Lmin = inf, xm, mfs = lod, mcb = hid, hl = inf, hh = ninf, Vh = inf;
     __mmask8 act = ok, lastw = 0;
@@ -754,7 +779,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
         const __mmask8 mw = _mm512_cmp_pd_mask(nbw, nbt, _CMP_LE_OQ);
         const __m512d fa = rceil(_mm512_sub_pd(e, eps)), cb = rfloor(_mm512_add_pd(e, eps));
-        __m512d Vr = runs_node(K, s, act, id, jd, nearest);
+        __m512d Vr = runs_node_q(K, s, act, ii, jj, kk, top_i, top_j, nearest);
         __m512d xl, d, LB;
         {
             /* a run shorter than 2 eps after a crossing: the corner node
@@ -763,7 +788,8 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                                              _mm512_cmp_pd_mask(_mm512_sub_pd(e, s0), eps2, _CMP_LT_OQ));
             if (tiny) {
                 const __m512d di = _mm512_mask_blend_pd(lastw, _mm512_sub_pd(s->zero, sg), sg);
-                const __m512d ai = _mm512_add_pd(id, di), aj = _mm512_sub_pd(jd, di);
+                const __m512d ai = _mm512_add_pd(_mm512_cvtepi64_pd(ii), di),
+                              aj = _mm512_sub_pd(_mm512_cvtepi64_pd(jj), di);
                 Vr = _mm512_mask_min_pd(Vr, tiny, Vr, runs_node(K, s, tiny, ai, aj, nearest));
             }
         }
@@ -786,9 +812,10 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         run[it].v = Vr;
         /* the next run: the sums off the loop's chain, then selects */
         nbw = _mm512_mask_mov_pd(nbw, mw, _mm512_add_pd(nbw, gw));
-        jd = _mm512_mask_mov_pd(jd, mw, _mm512_add_pd(jd, sg));
         nbt = _mm512_mask_mov_pd(_mm512_add_pd(nbt, gt), mw, nbt);
-        id = _mm512_mask_mov_pd(_mm512_add_pd(id, sg), mw, id);
+        jj = _mm512_mask_add_epi64(jj, mw, jj, sgq);
+        ii = _mm512_mask_add_epi64(ii, (__mmask8)~mw, ii, sgq);
+        kk = _mm512_add_epi64(kk, _mm512_mask_blend_epi64(mw, sgnq, sgq));
         lastw = mw;
         s0 = e;
         fs = fa;
