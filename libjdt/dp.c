@@ -137,6 +137,29 @@ static inline void node_scan(const dp_ctx *c, const double *Vnext,
     }
 }
 
+/* The controls [*lo, *hi] between the first and the last whose successor
+ * dtheta3 (node_cost's operations) is within the terminal tolerance: every
+ * other control's cost into the last stage is +inf (terminal_ok's first
+ * test), so node_scan over them finds the same minimum and index.  Empty
+ * (*lo > *hi) where none is. */
+static void terminal_span(const dp_ctx *c, const dp_node *n, int32_t *lo,
+                          int32_t *hi)
+{
+    int32_t u, a = c->nu, b = -1;
+    for (u = 0; u < c->nu; u++) {
+        const double tau3 = c->au->min + (double)u * c->hu;
+        const double alpha = control_alpha(tau3, n->a0, n->inv_a1);
+        double th2, w2;
+        step_state(n->th, n->w, alpha, c->dt, c->half_dt2, &th2, &w2);
+        if (fabs(w2) <= c->tol) {
+            a = u < a ? u : a;
+            b = u;
+        }
+    }
+    *lo = a;
+    *hi = b;
+}
+
 /* node_scan through the vectorised kernel: the same costs, the same
  * first-lowest argmin. */
 static inline void node_scan_vec(const dp_ctx *c, const double *Vnext,
@@ -408,12 +431,36 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
     }
     n.inv_a1 = 1.0 / r.a1;
     n.inv_A1 = 1.0 / (c->hu * n.inv_a1);
-    if (fast) {
+    if (fast || (c->fast && (to_terminal || last))) {
         /* the row's node states in one vectorised pass */
         const double *e = p->criterion == JDT_CRITERION_P1 ? r.taud1 : r.tau1;
         kern_states(&c->task, &r, p->criterion, c->wnode, c->nw, sc->a0,
                     sc->q0, sc->q1);
         n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        if (last) {
+            /* the instantaneous P's first minimum; the terminal cost */
+            for (j = 0; j < c->nw; j++) {
+                row_node(c, sc, j, &n);
+                ctrl[j] = (int16_t)kern_last_argmin(c->au->min, c->hu, c->nu, n.a0,
+                                                    n.inv_a1, n.q);
+                V[j] = fabs(n.w) <= c->tol ? 0.0 : INFINITY;
+            }
+            return 1;
+        }
+        if (to_terminal) {
+            /* into the last stage: the controls whose dtheta3 can meet
+             * the terminal tolerance */
+            for (j = 0; j < c->nw; j++) {
+                double best = INFINITY;
+                int32_t arg = -1, lo, hi;
+                row_node(c, sc, j, &n);
+                terminal_span(c, &n, &lo, &hi);
+                node_scan(c, Vnext, &n, lo, hi, 1, &best, &arg);
+                V[j] = best;
+                ctrl[j] = (int16_t)arg;
+            }
+            return 1;
+        }
         if (c->rows) {
             rows_scan(c, Vnext, sc, &n, V, ctrl);
             return 1;

@@ -261,6 +261,13 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
  * not strictly convex: the reference loop scans it). */
 void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
                     int32_t n, int32_t *lo, int32_t *hi, int32_t *kind);
+
+/* The last stage's control of a node: the first u of least
+ * P(alpha(tau3)) over tau3 = tmin + u hu, u = 0..nu-1, with
+ * control_alpha's and P's operations, as the reference loop finds it
+ * (strict <; -1 if no P is < +inf). */
+int32_t kern_last_argmin(double tmin, double hu, int32_t nu, double a0,
+                         double inv_a1, const double q[3]);
 /* Row i of kern_grid.B (into out) and Bn (into outn) from the stage's
  * cost-to-go V (nth x nw nodes), a band of rows rows: out[j], outn[j]
  * for j in [0, nw); tmp holds nw + KERN_BAND_COLS doubles. */

@@ -269,6 +269,32 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
     }
 }
 
+/* Four interleaved running minima (u mod 4), each the first of its own
+ * controls, merged to the lowest index among the least: the same result
+ * as one running minimum, with a quarter of its dependency chain. */
+int32_t kern_last_argmin(double tmin, double hu, int32_t nu, double a0,
+                         double inv_a1, const double q[3])
+{
+    double b[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, m = INFINITY;
+    int32_t a[4] = {-1, -1, -1, -1}, u, l, arg = -1;
+    for (u = 0; u < nu; u++) {
+        const double tau3 = tmin + (double)u * hu;
+        const double alpha = control_alpha(tau3, a0, inv_a1);
+        const double P = q[0] + alpha * (q[1] + alpha * q[2]);
+        l = u & 3;
+        if (P < b[l]) {
+            b[l] = P;
+            a[l] = u;
+        }
+    }
+    for (l = 0; l < 4; l++)
+        if (a[l] >= 0 && (b[l] < m || (b[l] == m && a[l] < arg))) {
+            m = b[l];
+            arg = a[l];
+        }
+    return arg;
+}
+
 /* Row i of the band-minimum tables: the rows' column minima, then
  * windows of 2, 4, ... columns by doubling (+inf past the last column),
  * copied out at KERN_BAND_NARROW and KERN_BAND_COLS columns. */

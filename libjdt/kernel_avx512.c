@@ -841,11 +841,29 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         __m512d lo2, hi2;
         /* pass 2: the hull of the runs whose bound is <= thr, and the least
          * V they read */
-        for (r = 0; r < it; r++) {
-            const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr, _CMP_LE_OQ);
-            hl = _mm512_mask_min_pd(hl, inc, hl, run[r].fs);
-            hh = _mm512_mask_max_pd(hh, inc, hh, run[r].cb);
-            Vh = _mm512_mask_min_pd(Vh, inc, Vh, run[r].v);
+        {
+            /* two sets of accumulators (even and odd runs), so that the
+             * masked min and max chains overlap */
+            __m512d hl1 = inf, hh1 = ninf, Vh1 = inf;
+            for (r = 0; r + 1 < it; r += 2) {
+                const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr, _CMP_LE_OQ);
+                const __mmask8 inc1 = _mm512_mask_cmp_pd_mask(good, run[r + 1].lb, thr, _CMP_LE_OQ);
+                hl = _mm512_mask_min_pd(hl, inc, hl, run[r].fs);
+                hh = _mm512_mask_max_pd(hh, inc, hh, run[r].cb);
+                Vh = _mm512_mask_min_pd(Vh, inc, Vh, run[r].v);
+                hl1 = _mm512_mask_min_pd(hl1, inc1, hl1, run[r + 1].fs);
+                hh1 = _mm512_mask_max_pd(hh1, inc1, hh1, run[r + 1].cb);
+                Vh1 = _mm512_mask_min_pd(Vh1, inc1, Vh1, run[r + 1].v);
+            }
+            if (r < it) {
+                const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr, _CMP_LE_OQ);
+                hl = _mm512_mask_min_pd(hl, inc, hl, run[r].fs);
+                hh = _mm512_mask_max_pd(hh, inc, hh, run[r].cb);
+                Vh = _mm512_mask_min_pd(Vh, inc, Vh, run[r].v);
+            }
+            hl = _mm512_min_pd(hl, hl1);
+            hh = _mm512_max_pd(hh, hh1);
+            Vh = _mm512_min_pd(Vh, Vh1);
         }
         {
             /* dt P + Vh <= thr within the hull: dc (x - uv)^2 <= rhs, with

@@ -818,6 +818,54 @@ START_TEST(band_rows_match_definition)
 }
 END_TEST
 
+/* kern_last_argmin: the first u of least P, as one running minimum finds
+ * it, also where many controls tie at the minimum (steps under tau3's ulp
+ * repeat its values; q2 = 0 makes P flat) and where P is never < +inf. */
+START_TEST(last_argmin_first_of_ties)
+{
+    int round, tied = 0, none = 0;
+    const int nround = rounds(20000);
+    for (round = 0; round < nround; round++) {
+        const int32_t nu = 1 + (int32_t)urand(0, 120);
+        const double tmin = urand(-20, 20);
+        const int kind = (int)urand(0, 4);
+        double q[3], hu, a0, ia1, b = INFINITY;
+        int32_t u, arg = -1, at = 0;
+        /* sub-ulp steps (adjacent controls share a tau3), or normal */
+        hu = kind == 0 ? fabs(tmin) * 0x1p-52 * urand(0.05, 3.0) : urand(0.001, 1.0);
+        a0 = urand(-10, 10);
+        ia1 = urand(0, 1) < 0.5 ? urand(0.1, 10) : -urand(0.1, 10);
+        q[0] = urand(-5, 5);
+        q[1] = urand(-5, 5);
+        q[2] = kind == 1 ? 0.0 : urand(-1, 5);
+        if (kind == 1 && urand(0, 1) < 0.5)
+            q[1] = 0.0; /* P constant: every control ties */
+        if (kind == 2 && urand(0, 1) < 0.3)
+            q[0] = urand(0, 1) < 0.5 ? INFINITY : NAN;
+        for (u = 0; u < nu; u++) {
+            const double tau3 = tmin + (double)u * hu;
+            const double alpha = (tau3 - a0) * ia1;
+            const double P = q[0] + alpha * (q[1] + alpha * q[2]);
+            if (P < b) {
+                b = P;
+                arg = u;
+            }
+        }
+        for (u = 0; u < nu; u++) {
+            const double alpha = (tmin + (double)u * hu - a0) * ia1;
+            at += q[0] + alpha * (q[1] + alpha * q[2]) == b;
+        }
+        tied += arg >= 0 && at > 1;
+        none += arg < 0;
+        ck_assert_int_eq(kern_last_argmin(tmin, hu, nu, a0, ia1, q), arg);
+    }
+    fprintf(stderr, "last_argmin: %d rounds, %d with the minimum tied, %d with none\n",
+            nround, tied, none);
+    ck_assert_int_gt(tied, nround / 8);
+    ck_assert_int_gt(none, nround / 100);
+}
+END_TEST
+
 /* kern_intervals: every control whose successor the rule puts in the box
  * lies in [lo, hi] (kind 1), there is none when kind is 0, and rows or
  * nodes with non-finite terms or P not strictly convex get kind 2. */
@@ -939,6 +987,7 @@ int main(void)
     tcase_add_test(tc, runs_corner_nodes);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, intervals_hold_every_inbox_control);
+    tcase_add_test(tc, last_argmin_first_of_ties);
     tcase_add_test(tc, crc32c_same_everywhere);
     suite_add_tcase(s, tc);
     return test_run(s);
