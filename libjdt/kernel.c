@@ -272,21 +272,51 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
 /* Four interleaved running minima (u mod 4), each the first of its own
  * controls, merged to the lowest index among the least: the same result
  * as one running minimum, with a quarter of its dependency chain. */
+/* P at control u, with control_alpha's operations */
+static inline double last_P(double tmin, double hu, int32_t u, double a0,
+                            double inv_a1, const double q[3])
+{
+    const double alpha = control_alpha(tmin + (double)u * hu, a0, inv_a1);
+    return q[0] + alpha * (q[1] + alpha * q[2]);
+}
+
+#define LAST_KEEP(P, u, b, a) \
+    do {                      \
+        if ((P) < (b)) {      \
+            (b) = (P);        \
+            (a) = (u);        \
+        }                     \
+    } while (0)
+
 int32_t kern_last_argmin(double tmin, double hu, int32_t nu, double a0,
                          double inv_a1, const double q[3])
 {
-    double b[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, m = INFINITY;
-    int32_t a[4] = {-1, -1, -1, -1}, u, l, arg = -1;
-    for (u = 0; u < nu; u++) {
-        const double tau3 = tmin + (double)u * hu;
-        const double alpha = control_alpha(tau3, a0, inv_a1);
-        const double P = q[0] + alpha * (q[1] + alpha * q[2]);
-        l = u & 3;
-        if (P < b[l]) {
-            b[l] = P;
-            a[l] = u;
-        }
+    double b0 = INFINITY, b1 = INFINITY, b2 = INFINITY, b3 = INFINITY, m = INFINITY;
+    int32_t a0i = -1, a1i = -1, a2i = -1, a3i = -1, u, l, arg = -1;
+    double b[4];
+    int32_t a[4];
+    for (u = 0; u + 3 < nu; u += 4) {
+        const double p0 = last_P(tmin, hu, u, a0, inv_a1, q);
+        const double p1 = last_P(tmin, hu, u + 1, a0, inv_a1, q);
+        const double p2 = last_P(tmin, hu, u + 2, a0, inv_a1, q);
+        const double p3 = last_P(tmin, hu, u + 3, a0, inv_a1, q);
+        LAST_KEEP(p0, u, b0, a0i);
+        LAST_KEEP(p1, u + 1, b1, a1i);
+        LAST_KEEP(p2, u + 2, b2, a2i);
+        LAST_KEEP(p3, u + 3, b3, a3i);
     }
+    /* the tail into the chain of its own control (u mod 4) */
+    for (; u < nu; u++) {
+        const double p = last_P(tmin, hu, u, a0, inv_a1, q);
+        if ((u & 3) == 0)
+            LAST_KEEP(p, u, b0, a0i);
+        else if ((u & 3) == 1)
+            LAST_KEEP(p, u, b1, a1i);
+        else
+            LAST_KEEP(p, u, b2, a2i);
+    }
+    b[0] = b0, b[1] = b1, b[2] = b2, b[3] = b3;
+    a[0] = a0i, a[1] = a1i, a[2] = a2i, a[3] = a3i;
     for (l = 0; l < 4; l++)
         if (a[l] >= 0 && (b[l] < m || (b[l] == m && a[l] < arg))) {
             m = b[l];
