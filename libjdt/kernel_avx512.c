@@ -595,6 +595,13 @@ typedef struct runs_run {
     __m512d lb, fs, cb, v;
 } runs_run;
 
+/* Bilinear: a run's cell (node indices before the clamp to n - 2) and
+ * the lanes where it is tiny (it may read the corner cell instead). */
+typedef struct runs_cell {
+    __m512i i, j;
+    __mmask8 tiny;
+} runs_cell;
+
 /* A row's constants for the run search: the positions' slopes per
  * control (the sign of 1/a1, sg) and their reciprocals; ok = 0 where it
  * does not apply (kern_runs_take). */
@@ -672,6 +679,137 @@ TGT INL __m512d runs_node_q(const kern_grid *K, const scan *s, __mmask8 m,
     k = _mm512_mask_sub_epi64(k, _mm512_cmp_epi64_mask(j, top_j, _MM_CMPINT_EQ), k,
                               _mm512_set1_epi64(1));
     return _mm512_mask_i64gather_pd(s->inf, m, k, K->C, 8);
+}
+
+/* Bilinear pass 2 with a tight bound for each run whose bound is <= thr:
+ * along a run the successor stays in one cell and its real positions are
+ * affine in the control, so the blend of the cell's four V is a bilinear
+ * polynomial of them, and the cost dv + dc (x - uv)^2 + blend a quadratic
+ * a2 z^2 + a1 z + a0 in z = x - fs.  Its least value over [0, cb - fs],
+ * less a margin M for the lanes' rounding of the positions (eps in
+ * controls, as the runs' ends) and of these sums, is a lower bound of
+ * every cost of a control that reads the cell; the controls that can
+ * still reach thr are those within rho of its vertex (P's curvature kept
+ * at least half, else the whole run).  A control reading another cell
+ * is in that cell's run; tiny runs (which may read the corner cell) and
+ * cells with a corner not finite keep the cell-minimum bound, the whole
+ * run.  Into the hull [hl, hh] and Vh, the least cell minimum of the runs
+ * taken. */
+TGT INL void runs_tight(const scan *s, const runs_run *run,
+                        const runs_cell *cell, int32_t it, __mmask8 good,
+                        __m512d thr, __m512d At, __m512d Bt, __m512d Aw,
+                        __m512d Bw, __m512d uv, __m512d dv, __m512d dc,
+                        __m512d eps, const runs_row *rr, __m512d *hl,
+                        __m512d *hh, __m512d *Vh)
+{
+    const __m512d zero = s->zero, one = s->one, two = _mm512_set1_pd(2.0);
+    const __m512d tiny_m = _mm512_set1_pd(1e-12), big_m = _mm512_set1_pd(1e-9);
+    /* the positions' error (in nodes): the runs' eps, in nodes, and the
+     * rounding of the real positions computed here */
+    const __m512d dpos = _mm512_add_pd(
+        _mm512_mul_pd(eps, _mm512_add_pd(_mm512_abs_pd(Bt), _mm512_abs_pd(Bw))),
+        _mm512_mul_pd(tiny_m, _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(At), _mm512_abs_pd(Aw)),
+                                            _mm512_set1_pd(rr->mt + rr->mw))));
+    const __m512d BtBw = _mm512_mul_pd(Bt, Bw);
+    const __m512d hdc = _mm512_mul_pd(_mm512_set1_pd(0.5), dc);
+    __m512d l = *hl, h = *hh, v = *Vh;
+    int32_t r;
+    for (r = 0; r < it; r++) {
+        const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr, _CMP_LE_OQ);
+        const __m512d fs = run[r].fs, cb = run[r].cb;
+        __m512d xlo = fs, xhi = cb;
+        __mmask8 tl, take;
+        if (!inc)
+            continue;
+        tl = (__mmask8)(inc & ~cell[r].tiny);
+        take = inc;
+        if (tl) {
+            const __m512d ci = _mm512_min_pd(_mm512_cvtepi64_pd(cell[r].i), s->ilimd);
+            const __m512d cj = _mm512_min_pd(_mm512_cvtepi64_pd(cell[r].j), s->jlimd);
+            const __m512i o = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(ci, s->nwd), cj));
+            const __m512i o1 = _mm512_add_epi64(o, s->nwq);
+            const __m512d r00 = _mm512_mask_i64gather_pd(zero, tl, o, s->V, 8);
+            const __m512d r01 = _mm512_mask_i64gather_pd(zero, tl, o, s->V + 1, 8);
+            const __m512d r10 = _mm512_mask_i64gather_pd(zero, tl, o1, s->V, 8);
+            const __m512d r11 = _mm512_mask_i64gather_pd(zero, tl, o1, s->V + 1, 8);
+            const __m512d S = _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(r00), _mm512_abs_pd(r01)),
+                                            _mm512_add_pd(_mm512_abs_pd(r10), _mm512_abs_pd(r11)));
+            /* the four corners finite */
+            const __mmask8 tf = _mm512_mask_cmp_pd_mask(tl, S, s->inf, _CMP_LT_OQ);
+            const __m512d fx0 = _mm512_sub_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, fs)), ci);
+            const __m512d fy0 = _mm512_sub_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, fs)), cj);
+            const __m512d d10 = _mm512_sub_pd(r10, r00), d01 = _mm512_sub_pd(r01, r00);
+            const __m512d D = _mm512_sub_pd(_mm512_sub_pd(r11, r10), d01);
+            const __m512d g = _mm512_sub_pd(fs, uv), Z = _mm512_sub_pd(cb, fs);
+            const __m512d a2 = _mm512_add_pd(dc, _mm512_mul_pd(D, BtBw));
+            const __m512d t1 = _mm512_mul_pd(_mm512_mul_pd(two, dc), g);
+            const __m512d t2 = _mm512_mul_pd(d10, Bt), t3 = _mm512_mul_pd(d01, Bw);
+            const __m512d t4 = _mm512_mul_pd(D, _mm512_add_pd(_mm512_mul_pd(fx0, Bw),
+                                                              _mm512_mul_pd(fy0, Bt)));
+            const __m512d a1 = _mm512_add_pd(_mm512_add_pd(t1, t2), _mm512_add_pd(t3, t4));
+            /* the sum of |a1|'s terms: what its rounding scales with */
+            const __m512d A1 = _mm512_add_pd(
+                _mm512_add_pd(_mm512_abs_pd(t1), _mm512_abs_pd(t2)),
+                _mm512_add_pd(_mm512_abs_pd(t3),
+                              _mm512_mul_pd(_mm512_abs_pd(D),
+                                            _mm512_add_pd(_mm512_abs_pd(_mm512_mul_pd(fx0, Bw)),
+                                                          _mm512_abs_pd(_mm512_mul_pd(fy0, Bt))))));
+            const __m512d a0 = _mm512_add_pd(
+                _mm512_add_pd(dv, _mm512_mul_pd(dc, _mm512_mul_pd(g, g))),
+                _mm512_add_pd(_mm512_add_pd(r00, _mm512_mul_pd(d10, fx0)),
+                              _mm512_add_pd(_mm512_mul_pd(d01, fy0),
+                                            _mm512_mul_pd(D, _mm512_mul_pd(fx0, fy0)))));
+            /* convex enough: P's curvature at least half kept */
+            const __mmask8 cv = _mm512_mask_cmp_pd_mask(tf, a2, hdc, _CMP_GE_OQ);
+            const __m512d zv = _mm512_div_pd(_mm512_sub_pd(zero, a1), _mm512_add_pd(a2, a2));
+            const __m512d zq = _mm512_min_pd(_mm512_max_pd(zv, zero), Z);
+            const __m512d Qq = _mm512_add_pd(a0, _mm512_mul_pd(zq, _mm512_add_pd(a1, _mm512_mul_pd(a2, zq))));
+            const __m512d QZ = _mm512_add_pd(a0, _mm512_mul_pd(Z, _mm512_add_pd(a1, _mm512_mul_pd(a2, Z))));
+            /* the least value over [0, Z]: at the vertex clamped where
+             * the curvature is well kept (cv); for a2 >= 0 else, the
+             * tangent at 0 below it; concave: at an end */
+            const __mmask8 cx = _mm512_mask_cmp_pd_mask(tf, a2, zero, _CMP_GE_OQ);
+            const __m512d Qt = _mm512_add_pd(a0, _mm512_min_pd(_mm512_mul_pd(a1, Z), zero));
+            const __m512d Qmin = _mm512_mask_mov_pd(
+                _mm512_mask_mov_pd(_mm512_min_pd(a0, QZ), cx, Qt), cv, Qq);
+            /* z's range: Z, or to zv */
+            const __m512d W = _mm512_add_pd(Z, _mm512_mask_mov_pd(zero, cv, _mm512_abs_pd(zv)));
+            const __m512d M = _mm512_add_pd(
+                _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(4.0), S), dpos),
+                _mm512_mul_pd(tiny_m,
+                              _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(a0), S),
+                                            _mm512_mul_pd(W, _mm512_add_pd(
+                                                                 _mm512_add_pd(A1, _mm512_abs_pd(a1)),
+                                                                 _mm512_mul_pd(_mm512_abs_pd(a2), W))))));
+            const __m512d cap = _mm512_add_pd(thr, M);
+            /* NaN (none expected) compares false: the run stays */
+            const __mmask8 out = _mm512_mask_cmp_pd_mask(tf, _mm512_sub_pd(Qmin, M), thr, _CMP_GT_OQ);
+            take = (__mmask8)(inc & ~out);
+            {
+                /* within rho of the vertex: a2 (z - zv)^2 <= cap - Q(zv) */
+                const __m512d Qv = _mm512_add_pd(a0, _mm512_mul_pd(zv, _mm512_add_pd(a1, _mm512_mul_pd(a2, zv))));
+                const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(
+                    _mm512_div_pd(_mm512_sub_pd(cap, Qv), a2), zero));
+                const __m512d del = _mm512_add_pd(
+                    _mm512_mul_pd(big_m, _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(zv)),
+                                                       _mm512_add_pd(rho, _mm512_div_pd(A1, a2)))),
+                    eps);
+                const __m512d zl = _mm512_sub_pd(_mm512_sub_pd(zv, rho), del);
+                const __m512d zh = _mm512_add_pd(_mm512_add_pd(zv, rho), del);
+                /* finite ends only (else the whole run) */
+                const __mmask8 fin = _mm512_mask_cmp_pd_mask(
+                    cv, _mm512_sub_pd(_mm512_sub_pd(zh, zl), _mm512_sub_pd(zh, zl)), zero, _CMP_EQ_OQ);
+                xlo = _mm512_mask_max_pd(xlo, fin, xlo, _mm512_add_pd(fs, rceil(zl)));
+                xhi = _mm512_mask_min_pd(xhi, fin, xhi, _mm512_add_pd(fs, rfloor(zh)));
+            }
+        }
+        l = _mm512_mask_min_pd(l, take, l, xlo);
+        h = _mm512_mask_max_pd(h, take, h, xhi);
+        v = _mm512_mask_min_pd(v, take, v, run[r].v);
+    }
+    *hl = l;
+    *hh = h;
+    *Vh = v;
 }
 
 /* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
@@ -773,6 +911,8 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     int32_t it, r, cap;
     /* the runs' bounds, V and ranges, kept for the second pass */
     runs_run run[KERN_RUNS_MAX];
+    /* bilinear: each run's cell indices (unclamped) and its tiny lanes */
+    runs_cell cell[KERN_RUNS_MAX];
     cap = ok ? rr->cap : 0;
     /* pass 1: the runs in increasing control order, and the least bound */
     for (it = 0; act && it < cap; it++) {
@@ -786,6 +926,11 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
              * of the other order too */
             const __mmask8 tiny = (__mmask8)(act & (it ? 0xff : 0) &
                                              _mm512_cmp_pd_mask(_mm512_sub_pd(e, s0), eps2, _CMP_LT_OQ));
+            if (!nearest) {
+                cell[it].i = ii;
+                cell[it].j = jj;
+                cell[it].tiny = tiny;
+            }
             if (tiny) {
                 const __m512d di = _mm512_mask_blend_pd(lastw, _mm512_sub_pd(s->zero, sg), sg);
                 const __m512d ai = _mm512_add_pd(_mm512_cvtepi64_pd(ii), di),
@@ -841,7 +986,10 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         __m512d lo2, hi2;
         /* pass 2: the hull of the runs whose bound is <= thr, and the least
          * V they read */
-        {
+        if (!nearest) {
+            runs_tight(s, run, cell, it, good, thr, At, Bt, Aw, Bw, uv, dv, dc, eps,
+                       rr, &hl, &hh, &Vh);
+        } else {
             /* two sets of accumulators (even and odd runs), so that the
              * masked min and max chains overlap */
             __m512d hl1 = inf, hh1 = ninf, Vh1 = inf;

@@ -372,6 +372,39 @@ static long long edge_controls(const kern_grid *K, const kern_node *n, int32_t l
     return c;
 }
 
+/* Whether control b's minimum lies inside a run of one cell (b - 1 and
+ * b + 1 read it too, and cost more) whose blend's curvature along the
+ * run, D bt bw, is below minus half of dt P's, dc: where the run search's
+ * tight bound must not take the run's ends for its least value. */
+static int saddle_minimum(const kern_grid *K, const double *V, const kern_node *n,
+                          int32_t b, double hu)
+{
+    int32_t u, ci = -1, cj = -1;
+    double c[3], D, bt, bw, dc;
+    for (u = b - 1; u <= b + 1; u++) {
+        const double alpha = (K->tau[u] - n->a0) * n->inv_a1;
+        const double x = (n->th + n->w * K->dt + alpha * K->half_dt2 - K->thmin) * K->ihth;
+        const double y = (n->w + alpha * K->dt - K->wmin) * K->ihw;
+        int32_t i = (int32_t)floor(x), j = (int32_t)floor(y);
+        i = i > K->nth - 2 ? K->nth - 2 : i;
+        j = j > K->nw - 2 ? K->nw - 2 : j;
+        if (u > b - 1 && (i != ci || j != cj))
+            return 0;
+        ci = i;
+        cj = j;
+        if (oracle(K, V, n, u, u, &c[u - b + 1]) < 0)
+            return 0;
+    }
+    if (!(c[1] < c[0] && c[1] < c[2]) || ci < 0 || cj < 0)
+        return 0;
+    D = V[ci * K->nw + cj] - V[ci * K->nw + cj + 1] - V[(ci + 1) * K->nw + cj] +
+        V[(ci + 1) * K->nw + cj + 1];
+    bt = K->half_dt2 * hu * n->inv_a1 * K->ihth;
+    bw = K->dt * hu * n->inv_a1 * K->ihw;
+    dc = K->dt * n->q[2] * (hu * n->inv_a1) * (hu * n->inv_a1);
+    return D * bt * bw < -0.5 * dc;
+}
+
 /* kern_rows_scan (a lane a node: without a bound, with the band bound, the
  * run search over its survivors and the run search alone, on every ISA
  * this CPU runs) against the rule, node by node.  Half the rounds
@@ -385,27 +418,30 @@ static long long edge_controls(const kern_grid *K, const kern_node *n, int32_t l
  * 19 nodes (masked tails) and each node its own random interval, widened
  * to hold every in-box control (the contract dp.c's node_interval keeps);
  * half of them mark some nodes as not to be scanned (kind != 1), which
- * must stay untouched.  With edges set every round is binary, moved a few
- * ulps. */
+ * must stay untouched.  With edges 1 every round is binary, moved a few
+ * ulps; with edges 2 (saddles) every round is real-valued and bilinear,
+ * with V a checkerboard on a slope, whose cells' blends curve against P
+ * (the run search's tight bound: concave, weakly or fully convex). */
 static void rows_rounds(int nround, int edges)
 {
     enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
     /* Bn after B in one table, as dp.c lays them out */
     static double V[NTH * NW], BB[2 * NTH * NW], CC[NTH * NW], tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
-    int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0;
+    int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
               edge = 0;
     for (round = 0; round < nround; round++) {
-        const int exact = edges || round % 2 == 0;
+        const int exact = edges == 1 || (edges == 0 && round % 2 == 0);
         kern_grid K;
         kern_rows R;
         double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[3 * (NMAX + 7)];
         int32_t lo[NMAX], hi[NMAX], arg[NMAX], kind[NMAX], n, t, u;
         int isa, band;
-        double hu;
+        double hu, V_A = 0.0;
         memset(&K, 0, sizeof K);
-        K.interp = (edges ? round / 3 : round / 2) % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        K.interp = edges == 2 || (edges ? round / 3 : round / 2) % 2 ? JDT_INTERP_BILINEAR
+                                                                    : JDT_INTERP_NEAREST;
         K.thmin = -1.0;
         K.thmax = 1.0;
         K.nth = NTH;
@@ -427,6 +463,22 @@ static void rows_rounds(int nround, int edges)
             K.ihw = 1.0;
             K.dt = 0.0625 * (double)(1 << (int)urand(0, 4));
             hu = 0.25;
+        } else if (edges == 2) {
+            /* +-A a node in a checkerboard (a cell's D = +-4A), on a
+             * slope, a few nodes +inf */
+            const double A = urand(0, 3), si = urand(-1, 1), sj = urand(-0.3, 0.3);
+            V_A = A;
+            for (u = 0; u < NTH * NW; u++)
+                V[u] = urand(0, 1) < 0.03 ? INFINITY
+                                          : 6.0 + ((u / NW + u % NW) % 2 ? A : -A) +
+                                                si * (double)(u / NW) + sj * (double)(u % NW) +
+                                                urand(0, 0.01);
+            K.wmin = -2.0;
+            K.wmax = 2.0;
+            K.ihth = 1.0 / ((K.thmax - K.thmin) / (NTH - 1));
+            K.ihw = 1.0 / ((K.wmax - K.wmin) / (NW - 1));
+            K.dt = exp(urand(log(0.02), log(0.3)));
+            hu = 20.0 / (NU - 1);
         } else {
             const int levels = 1 + (int)urand(0, 4);
             for (u = 0; u < NTH * NW; u++)
@@ -480,6 +532,17 @@ static void rows_rounds(int nround, int edges)
             R.th = urand(-1.0, 1.0);
             R.inv_a1 = 1.0 / (urand(0, 1) < 0.5 ? urand(0.05, 1) : -urand(0.05, 1));
             R.q2 = urand(0.01, 2);
+            if (edges == 2) {
+                /* rows the run search takes (successors cross a node
+                 * every few controls), P's curvature from far below the
+                 * blends' to far above */
+                R.inv_a1 = (urand(0, 1) < 0.5 ? 1.0 : -1.0) * urand(0.2, 1.0) * 0.05 / K.dt;
+                R.q2 = exp(urand(log(1e-3), log(10.0)));
+                if (round % 3)
+                    /* the blends' curvature +-16 D dt^2 / q2 of P's, |D| =
+                     * 4 A: from a third to three times */
+                    R.q2 = 64.0 * (V_A + 0.05) * K.dt * K.dt / urand(0.33, 3.0);
+            }
         }
         R.inv_A1 = 1.0 / (hu * R.inv_a1);
         for (t = 0; t < n; t++) {
@@ -588,8 +651,10 @@ static void rows_rounds(int nround, int edges)
                                      "cost %.17g, rule %d %.17g",
                                      round, K.isa, band, t, n, arg[t], best[t], b, bb);
                     checked++;
-                    if (edges && isa == 1 && band == 3)
+                    if (edges == 1 && isa == 1 && band == 3)
                         edge += edge_controls(&K, &nd, lo[t], hi[t]);
+                    if (edges == 2 && isa == 1 && band == 3 && b > lo[t] && b < hi[t])
+                        curved += saddle_minimum(&K, V, &nd, b, hu);
                     if (isa == 1 && band >= 1) {
                         /* every control at the minimum cost survives */
                         double bu;
@@ -636,6 +701,13 @@ static void rows_rounds(int nround, int edges)
                     "intervals' controls survive the bound\n",
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
+    if (edges == 2) {
+        fprintf(stderr, "kernel: %d minima inside a run whose blend weakens P's "
+                        "curvature below half or turns it\n", curved);
+        if (kern_isa() == KERN_ISA_AVX512)
+            ck_assert_int_gt(curved, nround / 200);
+        return;
+    }
     if (edges) {
         fprintf(stderr, "kernel: %lld controls of these rows a rounding away from a "
                         "change of node or cell\n", edge);
@@ -682,6 +754,15 @@ END_TEST
 START_TEST(runs_at_rounding_edges)
 {
     rows_rounds(rounds(6000), 1);
+}
+END_TEST
+
+/* The same on checkerboard V (bilinear): the cells' blends curve along
+ * the runs against P or with it, so that the tight bound's least value
+ * lies inside runs as well as at their ends. */
+START_TEST(runs_tight_saddles)
+{
+    rows_rounds(rounds(4000), 2);
 }
 END_TEST
 
@@ -984,6 +1065,7 @@ int main(void)
     tcase_add_test(tc, window_rows_match_definition);
     tcase_add_test(tc, rows_match_rule);
     tcase_add_test(tc, runs_at_rounding_edges);
+    tcase_add_test(tc, runs_tight_saddles);
     tcase_add_test(tc, runs_corner_nodes);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, intervals_hold_every_inbox_control);
