@@ -641,11 +641,28 @@ static void build_band(dp_ctx *c, const double *V, int threads)
     c->kg.Vmin = m;
 }
 
+/* The minimum of a finished stage's cost-to-go (kern_grid.Vmin). */
+static void build_vmin(dp_ctx *c, const double *V, int threads)
+{
+    const long n = (long)c->nth * (long)c->nw;
+    double m = INFINITY;
+    long q;
+    (void)threads;
+#ifdef JDT_HAVE_OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : m)
+#endif
+    for (q = 0; q < n; q++)
+        m = V[q] < m ? V[q] : m;
+    c->kg.Vmin = m;
+}
+
 /* The pruning tables of V_{k+1}, before stage k. */
 static void build_bounds(dp_ctx *c, const double *V, int threads)
 {
     if (c->bound)
         build_block_min(c, V, threads);
+    if (c->kg.vlow)
+        build_vmin(c, V, threads);
     if (c->rows) {
         if (c->band)
             build_band(c, V, threads);
@@ -778,6 +795,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.cells = c.kg.runs && p->interp == JDT_INTERP_BILINEAR;
         c.band = c.rows && !nobound &&
                  !(c.kg.runs && (only_runs || (!force && share >= 0.9)));
+        /* the run search alone: the rows it does not take are bounded by
+         * the stage's minimum */
+        c.kg.vlow = c.kg.runs && !c.band;
         c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }

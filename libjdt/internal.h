@@ -169,6 +169,9 @@ typedef struct kern_grid {
      * in the rows where it applies, over the band bound's survivors if B
      * is set; the other rows take the band bound (B set) or no bound */
     int runs;
+    /* Vmin holds V_{k+1}'s minimum for a bound on the rows the run search
+     * does not take where there are no band tables (B NULL) */
+    int vlow;
     /* Cell minima of V_{k+1} for the run search with bilinear lookup:
      * C[i nw + j] = min V over nodes [i, i+1] x [j, j+1], i <= nth - 2,
      * j <= nw - 2 (kern_window with 2). */

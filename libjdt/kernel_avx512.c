@@ -533,8 +533,13 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
     af = succ_index(s, tau_of(s, lod), nearest, &i_f, &j_f);
     (void)succ_index(s, tau_of(s, u0), nearest, &i_m, &j_m);
     al = succ_index(s, tau_of(s, hid), nearest, &i_l, &j_l);
-    VL = band_low(K, s, valid, nearest, i_f, j_f, i_m, j_m);
-    VR = band_low(K, s, valid, nearest, i_m, j_m, i_l, j_l);
+    if (K->B) {
+        VL = band_low(K, s, valid, nearest, i_f, j_f, i_m, j_m);
+        VR = band_low(K, s, valid, nearest, i_m, j_m, i_l, j_l);
+    } else {
+        /* K->vlow: the stage's minimum on both sides */
+        VL = VR = _mm512_set1_pd(K->Vmin);
+    }
     /* |alpha| over [lo, hi], plus alpha's operands (tau3 - a0 may cancel):
      * what P's rounding scales with */
     A = _mm512_add_pd(
@@ -1181,7 +1186,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
                 runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub, 1);
             else
                 runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub, 0);
-        } else if (K->B) {
+        } else if (K->B || K->vlow) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
             av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
                                _mm512_mul_pd(_mm512_set1_pd(0.5), s.iq2));

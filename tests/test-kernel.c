@@ -605,11 +605,15 @@ static void rows_rounds(int nround, int edges)
             K.isa = isa ? KERN_ISA_AVX512 : KERN_ISA_PORTABLE;
             /* band 0: no bound; 1: the band bound; 2: the run search over
              * the band bound's survivors (the band bound alone in rows it
-             * does not take); 3: the run search alone (no bound there) */
+             * does not take); 3: the run search alone (V's minimum bounds
+             * the rows it does not take) */
             for (band = 0; band < 4; band++) {
                 K.B = band == 1 || band == 2 ? B : NULL;
                 K.Bn = K.B ? Bn : NULL;
                 K.runs = band >= 2;
+                /* the run search alone: the rows it does not take are
+                 * bounded by V's minimum (dp.c's kern_grid.vlow) */
+                K.vlow = band == 3;
                 K.C = band >= 2 && K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
                 for (t = 0; t < n; t++) {
                     best[t] = -7.0;
