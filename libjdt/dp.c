@@ -644,25 +644,32 @@ static void build_band(dp_ctx *c, const double *V, int threads)
 /* The minimum of a finished stage's cost-to-go (kern_grid.Vmin). */
 static void build_vmin(dp_ctx *c, const double *V, int threads)
 {
-    const long n = (long)c->nth * (long)c->nw;
     double m = INFINITY;
-    long q;
+    int32_t i;
     (void)threads;
 #ifdef JDT_HAVE_OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(min : m)
 #endif
-    for (q = 0; q < n; q++)
-        m = V[q] < m ? V[q] : m;
+    for (i = 0; i < c->nth; i++) {
+        const double r = kern_min(&c->kg, V + (size_t)i * (size_t)c->nw, c->nw);
+        m = r < m ? r : m;
+    }
     c->kg.Vmin = m;
 }
 
-/* The pruning tables of V_{k+1}, before stage k. */
-static void build_bounds(dp_ctx *c, const double *V, int threads)
+/* The pruning tables of V_{k+1}, before stage k; vmin: V's minimum if
+ * the caller has it (the stage loop's reduction), else NULL. */
+static void build_bounds(dp_ctx *c, const double *V, int threads,
+                         const double *vmin)
 {
     if (c->bound)
         build_block_min(c, V, threads);
-    if (c->kg.vlow)
-        build_vmin(c, V, threads);
+    if (c->kg.vlow) {
+        if (vmin)
+            c->kg.Vmin = *vmin;
+        else
+            build_vmin(c, V, threads);
+    }
     if (c->rows) {
         if (c->band)
             build_band(c, V, threads);
@@ -968,7 +975,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             if (o.resumed_from)
                 *o.resumed_from = kr;
             if (kstart < N - 2)
-                build_bounds(&c, Vnext, threads);
+                build_bounds(&c, Vnext, threads, NULL);
         }
     }
     last_ck = now_s();
@@ -980,6 +987,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     for (k = kstart; k >= 0; k--) {
         int16_t *slab = pf_stage_begin(w, k, err, &rc);
         long nfeas = 0;
+        double vmin = INFINITY;
         int wrc = JDT_OK;
         jdt_error werr;
         int32_t i;
@@ -995,7 +1003,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             if (pending)
                 wrc = pf_stage_end(w, k + 1, &werr);
 #ifdef JDT_HAVE_OPENMP
-#pragma omp for schedule(dynamic, 8) reduction(+ : nfeas)
+#pragma omp for schedule(dynamic, 8) reduction(+ : nfeas) reduction(min : vmin)
 #endif
             for (i = 0; i < c.nth; i++) {
                 const size_t off = (size_t)i * (size_t)c.nw;
@@ -1005,6 +1013,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
                 const dp_scratch *mine = &sc[0];
 #endif
                 nfeas += dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
+                if (c.kg.vlow) {
+                    /* the stage's minimum, from the row while it is hot */
+                    const double r = kern_min(&c.kg, Vcur + off, c.nw);
+                    vmin = r < vmin ? r : vmin;
+                }
             }
         }
         if (pending && wrc) {
@@ -1029,7 +1042,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             Vcur = tmp;
         }
         if (k > 0 && k - 1 < N - 2)
-            build_bounds(&c, Vnext, threads);
+            build_bounds(&c, Vnext, threads, &vmin);
         if (o.progress && o.progress(o.userdata, N - k, N)) {
             /* resumable: stage k's slab written, a last checkpoint, then
              * keep both files */

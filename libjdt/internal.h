@@ -265,6 +265,10 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
 void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
                     int32_t n, int32_t *lo, int32_t *hi, int32_t *kind);
 
+/* The least of v[0..n-1], +inf if none is less (a stage's minimum), by
+ * K->isa's kernel. */
+double kern_min(const kern_grid *K, const double *v, int32_t n);
+
 /* The last stage's control of a node: the first u of least
  * P(alpha(tau3)) over tau3 = tmin + u hu, u = 0..nu-1, with
  * control_alpha's and P's operations, as the reference loop finds it
@@ -288,6 +292,7 @@ void kern_window(const double *V, int32_t nw, int32_t win, int32_t i,
  * environment is not consulted here; dp.c decides). */
 int kern_isa(void);
 #if defined(JDT_HAVE_AVX512_KERNEL)
+double kern_min_avx512(const double *v, int32_t n);
 int32_t kern_scan_avx512(const kern_grid *K, const double *V,
                          const kern_node *nd, int32_t lo, int32_t hi,
                          double *best);

@@ -272,6 +272,30 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
 /* Four interleaved running minima (u mod 4), each the first of its own
  * controls, merged to the lowest index among the least: the same result
  * as one running minimum, with a quarter of its dependency chain. */
+/* The least of v[0..n-1] (+inf if none is less), by eight running
+ * minima (a vector with the AVX-512 kernel). */
+double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
+{
+    double m[8] = {INFINITY, INFINITY, INFINITY, INFINITY,
+                   INFINITY, INFINITY, INFINITY, INFINITY};
+    double r = INFINITY;
+    int32_t q, k;
+#if defined(JDT_HAVE_AVX512_KERNEL)
+    if (K->isa == KERN_ISA_AVX512)
+        return kern_min_avx512(v, n);
+#else
+    (void)K;
+#endif
+    for (q = 0; q + 8 <= n; q += 8)
+        for (k = 0; k < 8; k++)
+            m[k] = v[q + k] < m[k] ? v[q + k] : m[k];
+    for (; q < n; q++)
+        r = v[q] < r ? v[q] : r;
+    for (k = 0; k < 8; k++)
+        r = m[k] < r ? m[k] : r;
+    return r;
+}
+
 /* P at control u, with control_alpha's operations */
 static inline double last_P(double tmin, double hu, int32_t u, double a0,
                             double inv_a1, const double q[3])

@@ -410,6 +410,16 @@ TGT void kern_scan_batch_avx512(const kern_grid *K, const double *V,
                              _mm512_loadu_pd(work + 16 * (size_t)t + 8), &best[t]);
     }
 }
+/* kern_min: eight running minima a vector, the tail masked (+inf). */
+TGT double kern_min_avx512(const double *v, int32_t n)
+{
+    __m512d m = _mm512_set1_pd(INFINITY);
+    int32_t q;
+    for (q = 0; q < n; q += 8)
+        m = _mm512_min_pd(_mm512_mask_loadu_pd(m, tail(q, n - 1), v + q), m);
+    return _mm512_reduce_min_pd(m);
+}
+
 /* ---- kern_rows: a lane a node ---- */
 
 /* tau3 of controls u (integral doubles): K->tau[u], bit for bit (dp.c
