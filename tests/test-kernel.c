@@ -463,33 +463,31 @@ static void rows_rounds(int nround, int edges)
             K.ihw = 1.0;
             K.dt = 0.0625 * (double)(1 << (int)urand(0, 4));
             hu = 0.25;
-        } else if (edges == 2) {
-            /* +-A a node in a checkerboard (a cell's D = +-4A), on a
-             * slope, a few nodes +inf */
-            const double A = urand(0, 3), si = urand(-1, 1), sj = urand(-0.3, 0.3);
-            V_A = A;
-            for (u = 0; u < NTH * NW; u++)
-                V[u] = urand(0, 1) < 0.03 ? INFINITY
-                                          : 6.0 + ((u / NW + u % NW) % 2 ? A : -A) +
-                                                si * (double)(u / NW) + sj * (double)(u % NW) +
-                                                urand(0, 0.01);
-            K.wmin = -2.0;
-            K.wmax = 2.0;
-            K.ihth = 1.0 / ((K.thmax - K.thmin) / (NTH - 1));
-            K.ihw = 1.0 / ((K.wmax - K.wmin) / (NW - 1));
-            K.dt = exp(urand(log(0.02), log(0.3)));
-            hu = 20.0 / (NU - 1);
         } else {
-            const int levels = 1 + (int)urand(0, 4);
-            for (u = 0; u < NTH * NW; u++)
-                V[u] = urand(0, 1) < 0.1 ? INFINITY
-                       : urand(0, 1) < 0.06 ? urand(0, 0.5)
-                                             : 2.0 + (double)(int)urand(0, levels) + urand(0, 0.01);
+            if (edges == 2) {
+                /* +-A a node in a checkerboard (a cell's D = +-4A), on a
+                 * slope, a few nodes +inf */
+                const double A = urand(0, 3), si = urand(-1, 1), sj = urand(-0.3, 0.3);
+                V_A = A;
+                for (u = 0; u < NTH * NW; u++)
+                    V[u] = urand(0, 1) < 0.03 ? INFINITY
+                                              : 6.0 + ((u / NW + u % NW) % 2 ? A : -A) +
+                                                    si * (double)(u / NW) +
+                                                    sj * (double)(u % NW) + urand(0, 0.01);
+            } else {
+                const int levels = 1 + (int)urand(0, 4);
+                for (u = 0; u < NTH * NW; u++)
+                    V[u] = urand(0, 1) < 0.1 ? INFINITY
+                           : urand(0, 1) < 0.06
+                               ? urand(0, 0.5)
+                               : 2.0 + (double)(int)urand(0, levels) + urand(0, 0.01);
+            }
             K.wmin = -2.0;
             K.wmax = 2.0;
             K.ihth = 1.0 / ((K.thmax - K.thmin) / (NTH - 1));
             K.ihw = 1.0 / ((K.wmax - K.wmin) / (NW - 1));
-            K.dt = exp(urand(log(0.001), log(0.2)));
+            /* saddles: long steps, so that the blends curve enough */
+            K.dt = edges == 2 ? exp(urand(log(0.02), log(0.3))) : exp(urand(log(0.001), log(0.2)));
             hu = 20.0 / (NU - 1);
         }
         K.half_dt2 = 0.5 * K.dt * K.dt;
