@@ -269,9 +269,6 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
     }
 }
 
-/* Four interleaved running minima (u mod 4), each the first of its own
- * controls, merged to the lowest index among the least: the same result
- * as one running minimum, with a quarter of its dependency chain. */
 /* The least of v[0..n-1] (+inf if none is less), by eight running
  * minima (a vector with the AVX-512 kernel). */
 double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
@@ -312,6 +309,9 @@ static inline double last_P(double tmin, double hu, int32_t u, double a0,
         }                     \
     } while (0)
 
+/* Four interleaved running minima (u mod 4), each the first of its own
+ * controls, merged to the lowest index among the least: the same result
+ * as one running minimum, with a quarter of its dependency chain. */
 int32_t kern_last_argmin(double tmin, double hu, int32_t nu, double a0,
                          double inv_a1, const double q[3])
 {

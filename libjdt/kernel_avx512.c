@@ -482,6 +482,23 @@ TGT INL __m512d band_low(const kern_grid *K, const scan *s, __mmask8 valid,
     return _mm512_min_pd(b1, b2);
 }
 
+/* tau3's magnitude over the controls, which alpha's rounding scales with
+ * (with a0's) */
+static inline double tau_mag(const kern_grid *K)
+{
+    return fabs(K->tau[0]) + fabs(K->tau[K->nu - 1]);
+}
+
+/* What P's rounding scales with: |alpha| over the controls (at both ends
+ * af, al and at P's vertex av), plus alpha's operands (tau3 - a0 may
+ * cancel), tmag = tau_mag + |a0|, times |1/a1|. */
+TGT INL __m512d alpha_mag(const scan *s, __m512d af, __m512d al, __m512d av, __m512d tmag)
+{
+    return _mm512_add_pd(
+        _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av)),
+        _mm512_mul_pd(tmag, _mm512_abs_pd(s->c.ia1)));
+}
+
 /* The lower end (side < 0) or upper end (side > 0) of the controls whose
  * alpha lies within half of av: u = (alpha - A0) inv_A1, floor / ceil and
  * a control of pad for the rounding of this and of the reciprocals. */
@@ -550,13 +567,7 @@ TGT INL void rows_bound(const kern_grid *K, const scan *s, const kern_rows *R,
         /* K->vlow: the stage's minimum on both sides */
         VL = VR = _mm512_set1_pd(K->Vmin);
     }
-    /* |alpha| over [lo, hi], plus alpha's operands (tau3 - a0 may cancel):
-     * what P's rounding scales with */
-    A = _mm512_add_pd(
-        _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av)),
-        _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(fabs(K->tau[0]) + fabs(K->tau[K->nu - 1])),
-                                    _mm512_abs_pd(s->c.a0)),
-                      _mm512_abs_pd(s->c.ia1)));
+    A = alpha_mag(s, af, al, av, _mm512_add_pd(_mm512_set1_pd(tau_mag(K)), _mm512_abs_pd(s->c.a0)));
     Pv = crit(av, &s->c);
     /* NaN (an operand of min/max's first place) gives the second */
     lo2 = _mm512_max_pd(alpha_end(s, R, av, half_width(s, Pv, A, b0, VL), -1), lod);
@@ -641,8 +652,7 @@ static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
     r->mw = 3.0 * (fabs(K->wmin) + fabs(K->wmax)) * K->ihw + (double)K->nw;
     r->mt = (3.0 * (fabs(K->thmin) + fabs(K->thmax)) + 2.0 * wabs * K->dt) * K->ihth +
             (double)K->nth;
-    /* tau3's magnitude, which alpha's rounding scales with (with a0's) */
-    r->tmag = fabs(K->tau[0]) + fabs(K->tau[K->nu - 1]);
+    r->tmag = tau_mag(K);
 }
 
 TGT INL __m512d rfloor(__m512d x)
@@ -655,32 +665,11 @@ TGT INL __m512d rceil(__m512d x)
     return _mm512_roundscale_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
 }
 
-/* Nearest: V_{k+1} at nodes (i, j) (integral doubles); bilinear: the
- * least V of cells (i, j) (K->C; the cells clamped above to n - 2 as
- * axis_cell does, since a position at n - 1 reads cell n - 2); +inf off
- * the grid (below 0 too: those positions are outside the box). */
-TGT INL __m512d runs_node(const kern_grid *K, const scan *s, __mmask8 m,
-                          __m512d i, __m512d j, int nearest)
-{
-    const __m512d top_i = _mm512_set1_pd((double)(K->nth - 1));
-    const __m512d top_j = _mm512_set1_pd((double)(K->nw - 1));
-    m = _mm512_mask_cmp_pd_mask(m, i, s->zero, _CMP_GE_OQ);
-    m = _mm512_mask_cmp_pd_mask(m, j, s->zero, _CMP_GE_OQ);
-    m = _mm512_mask_cmp_pd_mask(m, i, top_i, _CMP_LE_OQ);
-    m = _mm512_mask_cmp_pd_mask(m, j, top_j, _CMP_LE_OQ);
-    if (nearest)
-        return _mm512_mask_i64gather_pd(
-            s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), s->V, 8);
-    /* bilinear: ilimd, jlimd are n - 2 */
-    i = _mm512_min_pd(i, s->ilimd);
-    j = _mm512_min_pd(j, s->jlimd);
-    return _mm512_mask_i64gather_pd(
-        s->inf, m, _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(i, s->nwd), j)), K->C, 8);
-}
-
-/* runs_node by integer indices i, j and the flat index k = i nw + j
- * (int64 lanes, the same integers): the unsigned compares take negative
- * indices as off the grid too. */
+/* Nearest: V_{k+1} at nodes (i, j); bilinear: the least V of cells
+ * (i, j) (K->C; clamped above to n - 2 as axis_cell does, since a
+ * position at n - 1 reads cell n - 2); +inf off the grid.  The indices
+ * are int64 lanes with the flat index k = i nw + j: the unsigned compares
+ * take negative indices (positions outside the box) as off the grid too. */
 TGT INL __m512d runs_node_q(const kern_grid *K, const scan *s, __mmask8 m,
                             __m512i i, __m512i j, __m512i k, __m512i top_i,
                             __m512i top_j, int nearest)
@@ -842,7 +831,6 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     /* the node (nearest) or cell (bilinear) changes where the position
      * crosses a half-integer or an integer: the next crossing is at the
      * index + hs */
-    const __m512d sg = _mm512_set1_pd(rr->sg);
     const __m512d hs = _mm512_set1_pd(nearest ? 0.5 * rr->sg : rr->sg > 0.0 ? 1.0 : 0.0);
     const __m512d h0 = nearest ? s->half : s->zero;
     const __m512d alpha0 = _mm512_mul_pd(_mm512_sub_pd(s->tau0, c->a0), c->ia1);
@@ -885,11 +873,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d dc = _mm512_mul_pd(_mm512_mul_pd(c->dt, c->q2), _mm512_mul_pd(a1c, a1c));
     __m512d th2, w2;
     const __m512d af = step(tau_of(s, lod), c, &th2, &w2), al = step(tau_of(s, hid), c, &th2, &w2);
-    /* |alpha| over the controls, plus alpha's operands (tau3 - a0 may
-     * cancel): what P's rounding scales with */
-    const __m512d A = _mm512_add_pd(
-        _mm512_max_pd(_mm512_max_pd(_mm512_abs_pd(af), _mm512_abs_pd(al)), _mm512_abs_pd(av)),
-        _mm512_mul_pd(tmag, _mm512_abs_pd(c->ia1)));
+    const __m512d A = alpha_mag(s, af, al, av, tmag);
     /* rounding of the costs, far inside: 1e-12 of their terms */
     const __m512d tM = _mm512_mul_pd(
         _mm512_set1_pd(1e-12),
@@ -947,10 +931,16 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                 cell[it].tiny = tiny;
             }
             if (tiny) {
-                const __m512d di = _mm512_mask_blend_pd(lastw, _mm512_sub_pd(s->zero, sg), sg);
-                const __m512d ai = _mm512_add_pd(_mm512_cvtepi64_pd(ii), di),
-                              aj = _mm512_sub_pd(_mm512_cvtepi64_pd(jj), di);
-                Vr = _mm512_mask_min_pd(Vr, tiny, Vr, runs_node(K, s, tiny, ai, aj, nearest));
+                /* (i + di, j - di): di = sg after a dtheta3 crossing (j
+                 * not yet moved, i moved), -sg after a theta3 one */
+                const __m512i di = _mm512_mask_blend_epi64(
+                    lastw, _mm512_sub_epi64(_mm512_setzero_si512(), sgq), sgq);
+                const __m512i dk = _mm512_mask_blend_epi64(lastw, _mm512_sub_epi64(sgq, sgnq),
+                                                           _mm512_sub_epi64(sgnq, sgq));
+                Vr = _mm512_mask_min_pd(Vr, tiny, Vr,
+                                        runs_node_q(K, s, tiny, _mm512_add_epi64(ii, di),
+                                                    _mm512_sub_epi64(jj, di), _mm512_add_epi64(kk, dk),
+                                                    top_i, top_j, nearest));
             }
         }
         /* the bound over the run's controls [fs, cb] (+inf if none) */
