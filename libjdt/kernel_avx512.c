@@ -29,6 +29,86 @@
 #include <string.h>
 
 #define TGT __attribute__((target("avx512f,avx512dq,avx2")))
+
+/* -Dkernel_profile=true (JDT_KERN_PROFILE; tools/bench --split): the
+ * phases of kern_rows_avx512 timed by the time-stamp counter, and what
+ * its bounds leave, summed over the threads and printed to stderr at
+ * exit as "jdt-profile KEY VALUE" lines.  Each phase costs two counter
+ * reads (some tens of ticks, reported as timer_pair_ticks).  Off by
+ * default: the macros below are then empty. */
+#if defined(JDT_KERN_PROFILE)
+#include <stdio.h>
+#include <time.h>
+#include <x86intrin.h>
+#define KP_PHASES(X) X(runs) X(walk) X(post) X(band) X(scan) X(rows)
+#define KP_COUNTS(X)                                                          \
+    X(rows_n) X(rows_runs) X(vectors) X(vectors_runs) X(lanes) X(lanes_runs) X(steps)       \
+    X(vectors_scanned) X(lanes_scanned) X(controls_scanned) X(lanes_one)      \
+    X(runs_tested) X(runs_kept)
+#define KP_ENUM(n) KP_##n,
+enum { KP_PHASES(KP_ENUM) KP_NT };
+enum { KP_COUNTS(KP_ENUM) KP_NC };
+typedef struct kprof {
+    unsigned long long t[KP_NT], n[KP_NC];
+} kprof;
+/* initial-exec: a plain offset from the thread pointer, not a call a read */
+static __thread kprof kp_local __attribute__((tls_model("initial-exec")));
+static kprof kp_total;
+static unsigned long long kp_start;
+#define KP_NOW(v) const unsigned long long v = __rdtsc()
+#define KP_T(i, a, b) (kp_local.t[KP_##i] += (b) - (a))
+#define KP_N(i, x) (kp_local.n[KP_##i] += (unsigned long long)(x))
+
+static void kp_flush(void)
+{
+    int i;
+    for (i = 0; i < KP_NT; i++)
+        __atomic_fetch_add(&kp_total.t[i], kp_local.t[i], __ATOMIC_RELAXED);
+    for (i = 0; i < KP_NC; i++)
+        __atomic_fetch_add(&kp_total.n[i], kp_local.n[i], __ATOMIC_RELAXED);
+    memset(&kp_local, 0, sizeof kp_local);
+}
+
+__attribute__((constructor)) static void kp_init(void)
+{
+    kp_start = __rdtsc();
+}
+
+__attribute__((destructor)) static void kp_dump(void)
+{
+    static const char *const tn[] = {
+#define KP_NAME(n) #n,
+        KP_PHASES(KP_NAME)};
+    static const char *const cn[] = {KP_COUNTS(KP_NAME)};
+    struct timespec a, b;
+    unsigned long long t0, t1, pair = ~0ull;
+    int i;
+    /* the counter's rate over 50 ms of CLOCK_MONOTONIC, and the least
+     * cost of a pair of reads */
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    t0 = __rdtsc();
+    do
+        clock_gettime(CLOCK_MONOTONIC, &b);
+    while ((double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec) < 0.05);
+    t1 = __rdtsc();
+    for (i = 0; i < 100000; i++) {
+        const unsigned long long x = __rdtsc(), y = __rdtsc();
+        pair = y - x < pair ? y - x : pair;
+    }
+    fprintf(stderr, "jdt-profile tsc_hz %.6g\n",
+            (double)(t1 - t0) / ((double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec)));
+    fprintf(stderr, "jdt-profile timer_pair_ticks %llu\n", pair);
+    fprintf(stderr, "jdt-profile process_ticks %llu\n", t0 - kp_start);
+    for (i = 0; i < KP_NT; i++)
+        fprintf(stderr, "jdt-profile ticks_%s %llu\n", tn[i], kp_total.t[i]);
+    for (i = 0; i < KP_NC; i++)
+        fprintf(stderr, "jdt-profile %s %llu\n", cn[i], kp_total.n[i]);
+}
+#else
+#define KP_NOW(v)
+#define KP_T(i, a, b) ((void)0)
+#define KP_N(i, x) ((void)0)
+#endif
 /* the scan's pieces are inlined into each entry point, so that the node's
  * broadcasts and the running minima stay in registers */
 #define INL static inline __attribute__((always_inline))
@@ -725,6 +805,7 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
         __mmask8 tl, take;
         if (!inc)
             continue;
+        KP_N(runs_tested, __builtin_popcount(inc));
         tl = (__mmask8)(inc & ~cell[r].tiny);
         take = inc;
         if (tl) {
@@ -807,6 +888,7 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
                 xhi = _mm512_mask_min_pd(xhi, fin, xhi, _mm512_add_pd(fs, rfloor(zh)));
             }
         }
+        KP_N(runs_kept, __builtin_popcount(take));
         l = _mm512_mask_min_pd(l, take, l, xlo);
         h = _mm512_mask_max_pd(h, take, h, xhi);
         v = _mm512_mask_min_pd(v, take, v, run[r].v);
@@ -913,6 +995,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     /* bilinear: each run's cell indices (unclamped) and its tiny lanes */
     runs_cell cell[KERN_RUNS_MAX];
     cap = ok ? rr->cap : 0;
+    KP_NOW(kp1);
     /* pass 1: the runs in increasing control order, and the least bound */
     for (it = 0; act && it < cap; it++) {
         const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
@@ -971,6 +1054,9 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         fs = fa;
         act = _mm512_mask_cmp_pd_mask(act, e, x1, _CMP_LT_OQ);
     }
+    KP_NOW(kp2);
+    KP_T(walk, kp1, kp2);
+    KP_N(steps, it);
     /* P's vertex clamped into the controls of the run of the least bound */
     xm = _mm512_min_pd(_mm512_max_pd(ru, mfs), mcb);
     {
@@ -1044,6 +1130,10 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         *l2 = lo2;
         *h2 = hi2;
         *ub = _mm512_mask_mov_pd(inf, good, best);
+    }
+    {
+        KP_NOW(kp3);
+        KP_T(post, kp2, kp3);
     }
 }
 
@@ -1175,11 +1265,17 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     s.a1 = _mm512_set1_pd(1.0 / R->inv_a1);
     s.tau0 = _mm512_set1_pd(K->tau[0]);
     s.hu = _mm512_set1_pd(K->hu);
+    KP_NOW(kpr0);
     if (K->runs && (K->interp == JDT_INTERP_NEAREST || K->C))
         runs_setup(K, R, &rr);
+    KP_N(rows_n, 1);
+    KP_N(rows_runs, K->runs && rr.ok && !K->B);
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         __m512d lod, hid, av, u0, b0, l2, h2, ub;
+        KP_NOW(kpv0);
+        KP_N(vectors, 1);
+        KP_N(lanes, __builtin_popcount(valid));
         rows_load(R, t0, valid, th, &s, &lod, &hid);
         if (K->runs && rr.ok && !K->B) {
             if (K->interp == JDT_INTERP_NEAREST)
@@ -1218,7 +1314,18 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         _mm512_storeu_pd(wl + t0, l2);
         _mm512_storeu_pd(wh + t0, h2);
         _mm512_storeu_pd(wu + t0, ub);
+        {
+            KP_NOW(kpv1);
+            if (K->runs && rr.ok && !K->B) {
+                KP_T(runs, kpv0, kpv1);
+                KP_N(vectors_runs, 1);
+                KP_N(lanes_runs, __builtin_popcount(valid));
+            } else {
+                KP_T(band, kpv0, kpv1);
+            }
+        }
     }
+    KP_NOW(kps0);
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         const __m512d l2 = _mm512_loadu_pd(wl + t0), h2 = _mm512_loadu_pd(wh + t0);
@@ -1231,7 +1338,21 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         const __mmask8 live = (__mmask8)(valid & ~one & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
         __m512d lod, hid, vmin = _mm512_mask_mov_pd(s.inf, one, u),
                           vidx = _mm512_mask_mov_pd(_mm512_set1_pd(-1.0), one, l2);
+        KP_N(lanes_one, __builtin_popcount(one));
         if (live) {
+#if defined(JDT_KERN_PROFILE)
+            {
+                double L[8], H[8];
+                int q;
+                _mm512_storeu_pd(L, l2);
+                _mm512_storeu_pd(H, h2);
+                for (q = 0; q < 8; q++)
+                    if ((live >> q) & 1)
+                        KP_N(controls_scanned, H[q] - L[q] + 1.0);
+                KP_N(vectors_scanned, 1);
+                KP_N(lanes_scanned, __builtin_popcount(live));
+            }
+#endif
             /* every live lane scans the union of the lanes' intervals:
              * the controls past its own cost more than its U (b0, or the
              * run search's cost), so they change neither its minimum nor
@@ -1281,6 +1402,14 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         _mm512_mask_storeu_pd(best + t0, valid, vmin);
         _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,
                                  _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));
+    }
+    {
+        KP_NOW(kpr1);
+        KP_T(scan, kps0, kpr1);
+        KP_T(rows, kpr0, kpr1);
+#if defined(JDT_KERN_PROFILE)
+        kp_flush();
+#endif
     }
 }
 #else

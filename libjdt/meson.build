@@ -37,6 +37,9 @@ if get_option('simd').allowed() and host_machine.cpu_family() == 'x86_64'
     ''', name: 'AVX-512 intrinsics with the target attribute')
   if have_avx512
     jdt_c_args += '-DJDT_HAVE_AVX512_KERNEL'
+    if get_option('kernel_profile')
+      jdt_c_args += '-DJDT_KERN_PROFILE'
+    endif
   endif
   if cc.compiles('''
     #include <nmmintrin.h>

@@ -175,6 +175,89 @@ def sweep(solve: str, outdir: Path) -> int:
     return 0
 
 
+def split(solve: str, outdir: Path, stages: int) -> int:
+    """Where the AVX-512 row kernel's time goes: a second build with
+    -Dkernel_profile=true (build-profile/) times its phases by the
+    time-stamp counter and counts what its bounds leave; the paper preset,
+    one thread, both lookups, next to the plain build's wall time.  (At
+    the bench's default 31 stages the successors move too far a control
+    for the run search, so the split takes the paper's 301.)"""
+    root = Path(__file__).resolve().parent.parent
+    bdir = root / "build-profile"
+    meson = str(Path(sys.executable).parent / "meson")
+    if not (bdir / "build.ninja").exists():
+        subprocess.run([meson, "setup", str(bdir), "--buildtype=release",
+                        "-Dkernel_profile=true", "-Dtests=disabled", "-Dpython=disabled"],
+                       cwd=root, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([meson, "compile", "-C", str(bdir)], check=True, stdout=subprocess.DEVNULL)
+    prof = str(bdir / "tools" / "jdt-solve")
+    rows = []
+    with tempfile.TemporaryDirectory(dir=outdir) as tmp:
+        for interp in ("nearest", "bilinear"):
+            args = ["--preset", "paper", "--interp", interp, "--threads", "1",
+                    "--stages", str(stages)]
+            plain = run_case(solve, args, Path(tmp) / "s.jdtp")
+            t0 = time.perf_counter()
+            pr = subprocess.run([prof] + args + ["-q", "-o", str(Path(tmp) / "p.jdtp")],
+                                check=True, capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            kv = {}
+            for line in pr.stderr.splitlines():
+                f = line.split()
+                if len(f) == 3 and f[0] == "jdt-profile":
+                    kv[f[1]] = float(f[2])
+            if not kv.get("vectors_runs"):
+                raise SystemExit("bench --split: the profile build reported no run-search "
+                                 "vector (no AVX-512 kernel on this CPU?)")
+            rows.append({"interp": interp, "plain_wall_s": plain["wall_s"],
+                         "profile_wall_s": wall, "counters": kv})
+            print(json.dumps(rows[-1]), file=sys.stderr)
+    lines = [f"Paper preset ({stages} stages), 1 thread: the run search's phases in "
+             "time-stamp-counter ticks per vector of eight nodes (`-Dkernel_profile=true`, "
+             "build-profile/), and what its bounds leave.", "",
+             "| | " + " | ".join(r["interp"] for r in rows) + " |",
+             "|---|" + "---:|" * len(rows)]
+
+    def row(name, fn):
+        lines.append(f"| {name} | " + " | ".join(fn(r["counters"], r) for r in rows) + " |")
+    row("set-up: the lanes' positions, eps, the box, P's vertex",
+        lambda c, r: f"{(c['ticks_runs'] - c['ticks_walk'] - c['ticks_post']) / c['vectors_runs']:.0f}")
+    row("the walk over the runs",
+        lambda c, r: f"{c['ticks_walk'] / c['vectors_runs']:.0f}")
+    row("the exact cost, the hull (bilinear: the tight bound)",
+        lambda c, r: f"{c['ticks_post'] / c['vectors_runs']:.0f}")
+    row("the scan of the survivors (per vector, all vectors)",
+        lambda c, r: f"{c['ticks_scan'] / c['vectors']:.0f}")
+    row("rows the run search does not take: their bound (per such vector)",
+        lambda c, r: (f"{c['ticks_band'] / (c['vectors'] - c['vectors_runs']):.0f}"
+                      if c['vectors'] > c['vectors_runs'] else "-"))
+    row("walk steps a vector (the most runs of its lanes)",
+        lambda c, r: f"{c['steps'] / c['vectors_runs']:.2f}")
+    row("rows the run search takes", lambda c, r: f"{c['rows_runs'] / c['rows_n']:.1%}")
+    row("vectors that scan", lambda c, r: f"{c['vectors_scanned'] / c['vectors']:.1%}")
+    row("lanes whose one survivor is already costed",
+        lambda c, r: f"{c['lanes_one'] / c['lanes']:.1%}")
+    row("controls a scanned lane", lambda c, r: (
+        f"{c['controls_scanned'] / c['lanes_scanned']:.2f}" if c['lanes_scanned'] else "-"))
+    row("runs a lane within the cost (bilinear: tested by the tight bound)",
+        lambda c, r: f"{c['runs_tested'] / c['lanes_runs']:.2f}" if c['runs_tested'] else "-")
+    row("runs a lane kept by the tight bound",
+        lambda c, r: f"{c['runs_kept'] / c['lanes_runs']:.2f}" if c['runs_tested'] else "-")
+    row("kern_rows_avx512's share of the profiled run",
+        lambda c, r: f"{c['ticks_rows'] / c['process_ticks']:.0%}")
+    row("wall, profile build (s)", lambda c, r: f"{r['profile_wall_s']:.2f}")
+    row("wall, plain build (s)", lambda c, r: f"{r['plain_wall_s']:.2f}")
+    lines += ["", f"Counter: {rows[0]['counters']['tsc_hz'] / 1e9:.2f} GHz; a pair of reads "
+              f"costs {rows[0]['counters']['timer_pair_ticks']:.0f} ticks, and the profile "
+              "build's timers slow it (its wall against the plain build's above)."]
+    text = "\n".join(lines)
+    print(text)
+    (outdir / "split.json").write_text(json.dumps(rows, indent=2) + "\n")
+    (outdir / "split.md").write_text(text + "\n")
+    print(f"\nwrote {outdir}/split.json and split.md")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
@@ -193,6 +276,8 @@ def main() -> int:
     ap.add_argument("--keep-huge", action="store_true")
     ap.add_argument("--sweep", action="store_true",
                     help="only the fixed and per-control cost of a node (51/101/201 controls)")
+    ap.add_argument("--split", action="store_true",
+                    help="only the kernel's time split (a -Dkernel_profile=true build, 1 thread)")
     ap.add_argument("--queries", type=int, default=1000000,
                     help="jdt_policy_query calls timed by jdt-bench-query")
     a = ap.parse_args()
@@ -203,6 +288,8 @@ def main() -> int:
         return huge(a, solve, outdir)
     if a.sweep:
         return sweep(solve, outdir)
+    if a.split:
+        return split(solve, outdir, 301)
     stages = 301 if a.full else a.stages
     nth, nw, nu = a.theta3_n, 101, 101
     pairs = nth * nw * (stages - 1) * nu
