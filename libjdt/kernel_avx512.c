@@ -705,6 +705,7 @@ typedef struct runs_run {
  * the lanes where it is tiny (it may read the corner cell instead). */
 typedef struct runs_cell {
     __m512i i, j;
+    __m512d e; /* the run's end (its last crossing), in controls */
     __mmask8 tiny;
 } runs_cell;
 
@@ -765,49 +766,79 @@ TGT INL __m512d runs_node_q(const kern_grid *K, const scan *s, __mmask8 m,
     return _mm512_mask_i64gather_pd(s->inf, m, k, K->C, 8);
 }
 
+/* A run's tight bound, kept from runs_tight's first pass to its last:
+ * the lanes that test it (inc), its lower bound ql, and for the lanes
+ * convex enough (cv) its quadratic's margin, vertex, value there and
+ * curvature's reciprocal, the reach's margin less its rho term, its controls and V. */
+typedef struct tight_run {
+    __m512d ql, M, zv, Qv, ia2, dl, fs, cb, v;
+    __mmask8 inc, cv;
+} tight_run;
+
 /* Bilinear pass 2 with a tight bound for each run whose bound is <= thr:
  * along a run the successor stays in one cell and its real positions are
  * affine in the control, so the blend of the cell's four V is a bilinear
  * polynomial of them, and the cost dv + dc (x - uv)^2 + blend a quadratic
- * a2 z^2 + a1 z + a0 in z = x - fs.  Its least value over [0, cb - fs],
- * less a margin M for the lanes' rounding of the positions (eps in
- * controls, as the runs' ends) and of these sums, is a lower bound of
- * every cost of a control that reads the cell; the controls that can
- * still reach thr are those within rho of its vertex (P's curvature kept
- * at least half, else the whole run).  A control reading another cell
- * is in that cell's run; tiny runs (which may read the corner cell) and
- * cells with a corner not finite keep the cell-minimum bound, the whole
- * run.  Into the hull [hl, hh] and Vh, the least cell minimum of the runs
+ * a2 z^2 + a1 z + a0 in z = x - fs.  Its least value over the run's
+ * controls (the integers of [0, cb - fs]), less a margin M for the lanes'
+ * rounding of the positions (eps in controls, as the runs' ends, where a
+ * control lies within eps of a crossing; else their rounding) and of
+ * these sums, is a lower bound of every cost of a control that reads the
+ * cell.  A control reading another cell is in that cell's run; tiny runs
+ * (which may read the corner cell) and cells with a corner not finite
+ * keep the cell-minimum bound, the whole run.
+ *  1. Every run of bound <= thr gets its quadratic, and the lanes their
+ *     least one's control nearest its vertex (the pick).
+ *  2. The exact cost at the pick (the lanes' own operations), where it
+ *     is less than *best, takes its place (*best, *cst, and *thr from it):
+ *     the cell-minimum bounds order the runs poorly, the quadratics well.
+ *  3. The runs whose bound is <= thr; of each, the controls that can
+ *     still reach thr: those within rho of its vertex (P's curvature kept
+ *     at least half, else the whole run).
+ * Into the hull [hl, hh] and Vh, the least cell minimum of the runs
  * taken. */
 TGT INL void runs_tight(const scan *s, const runs_run *run,
                         const runs_cell *cell, int32_t it, __mmask8 good,
-                        __m512d thr, __m512d At, __m512d Bt, __m512d Aw,
+                        __m512d *thr, __m512d *best, __m512d *cst, __m512d blo,
+                        __m512d bhi, __m512d rel, __m512d tM,
+                        __m512d x0, __m512d At, __m512d Bt, __m512d Aw,
                         __m512d Bw, __m512d uv, __m512d dv, __m512d dc,
                         __m512d eps, const runs_row *rr, __m512d *hl,
                         __m512d *hh, __m512d *Vh)
 {
     const __m512d zero = s->zero, one = s->one, two = _mm512_set1_pd(2.0);
     const __m512d tiny_m = _mm512_set1_pd(1e-12), big_m = _mm512_set1_pd(1e-9);
-    /* the positions' error (in nodes): the runs' eps, in nodes, and the
-     * rounding of the real positions computed here */
+    /* the positions' error (in nodes): their rounding here and in the
+     * lanes (dround), plus the runs' eps, in nodes, for the controls
+     * within eps of a crossing */
+    const __m512d dround = _mm512_mul_pd(
+        tiny_m, _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(At), _mm512_abs_pd(Aw)),
+                              _mm512_set1_pd(rr->mt + rr->mw)));
     const __m512d dpos = _mm512_add_pd(
-        _mm512_mul_pd(eps, _mm512_add_pd(_mm512_abs_pd(Bt), _mm512_abs_pd(Bw))),
-        _mm512_mul_pd(tiny_m, _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(At), _mm512_abs_pd(Aw)),
-                                            _mm512_set1_pd(rr->mt + rr->mw))));
+        _mm512_mul_pd(eps, _mm512_add_pd(_mm512_abs_pd(Bt), _mm512_abs_pd(Bw))), dround);
     const __m512d BtBw = _mm512_mul_pd(Bt, Bw);
     const __m512d hdc = _mm512_mul_pd(_mm512_set1_pd(0.5), dc);
-    __m512d l = *hl, h = *hh, v = *Vh;
-    int32_t r;
+    const __m512d thr0 = *thr;
+    __m512d l = *hl, h = *hh, v = *Vh, qb = s->inf, xb = zero, th;
+    tight_run tr[KERN_RUNS_MAX];
+    int32_t r, nt = 0, k;
+    /* pass 1: the quadratics, and the pick */
     for (r = 0; r < it; r++) {
-        const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr, _CMP_LE_OQ);
+        const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr0, _CMP_LE_OQ);
         const __m512d fs = run[r].fs, cb = run[r].cb;
-        __m512d xlo = fs, xhi = cb;
-        __mmask8 tl, take;
+        tight_run *t = &tr[nt];
+        __mmask8 tl;
         if (!inc)
             continue;
+        nt++;
         KP_N(runs_tested, __builtin_popcount(inc));
+        t->inc = inc;
+        t->fs = fs;
+        t->cb = cb;
+        t->v = run[r].v;
+        t->ql = run[r].lb;
+        t->cv = 0;
         tl = (__mmask8)(inc & ~cell[r].tiny);
-        take = inc;
         if (tl) {
             const __m512d ci = _mm512_min_pd(_mm512_cvtepi64_pd(cell[r].i), s->ilimd);
             const __m512d cj = _mm512_min_pd(_mm512_cvtepi64_pd(cell[r].j), s->jlimd);
@@ -821,6 +852,15 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
                                             _mm512_add_pd(_mm512_abs_pd(r10), _mm512_abs_pd(r11)));
             /* the four corners finite */
             const __mmask8 tf = _mm512_mask_cmp_pd_mask(tl, S, s->inf, _CMP_LT_OQ);
+            /* a run whose first and last controls lie more than eps from
+             * its crossings: every control of it reads the cell in the
+             * lanes too, at positions that differ from the real ones by
+             * their rounding (dround) only; else eps more */
+            const __m512d s0r = r ? cell[r - 1].e : x0;
+            const __mmask8 edge =
+                (__mmask8)(_mm512_cmp_pd_mask(_mm512_sub_pd(fs, s0r), eps, _CMP_LT_OQ) |
+                           _mm512_cmp_pd_mask(_mm512_sub_pd(cell[r].e, cb), eps, _CMP_LT_OQ));
+            const __m512d dp = _mm512_mask_mov_pd(dround, edge, dpos);
             const __m512d fx0 = _mm512_sub_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, fs)), ci);
             const __m512d fy0 = _mm512_sub_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, fs)), cj);
             const __m512d d10 = _mm512_sub_pd(r10, r00), d01 = _mm512_sub_pd(r01, r00);
@@ -846,13 +886,22 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
                                             _mm512_mul_pd(D, _mm512_mul_pd(fx0, fy0)))));
             /* convex enough: P's curvature at least half kept */
             const __mmask8 cv = _mm512_mask_cmp_pd_mask(tf, a2, hdc, _CMP_GE_OQ);
-            const __m512d zv = _mm512_div_pd(_mm512_sub_pd(zero, a1), _mm512_add_pd(a2, a2));
-            const __m512d zq = _mm512_min_pd(_mm512_max_pd(zv, zero), Z);
-            const __m512d Qq = _mm512_add_pd(a0, _mm512_mul_pd(zq, _mm512_add_pd(a1, _mm512_mul_pd(a2, zq))));
+            /* one division a run (1/a2): the vertex, the reach and its
+             * margin take its products, whose rounding the margins hold */
+            const __m512d ia2 = _mm512_div_pd(one, a2);
+            const __m512d zv = _mm512_mul_pd(_mm512_sub_pd(zero, a1), _mm512_mul_pd(_mm512_set1_pd(0.5), ia2));
+            /* convex: the least of the run's controls is next to the
+             * vertex */
+            const __m512d zf = _mm512_min_pd(_mm512_max_pd(rfloor(zv), zero), Z);
+            const __m512d zc = _mm512_min_pd(_mm512_max_pd(rceil(zv), zero), Z);
+            const __m512d Qf = _mm512_add_pd(a0, _mm512_mul_pd(zf, _mm512_add_pd(a1, _mm512_mul_pd(a2, zf))));
+            const __m512d Qc = _mm512_add_pd(a0, _mm512_mul_pd(zc, _mm512_add_pd(a1, _mm512_mul_pd(a2, zc))));
+            const __mmask8 fc = _mm512_cmp_pd_mask(Qc, Qf, _CMP_LT_OQ);
+            const __m512d Qq = _mm512_min_pd(Qf, Qc);
             const __m512d QZ = _mm512_add_pd(a0, _mm512_mul_pd(Z, _mm512_add_pd(a1, _mm512_mul_pd(a2, Z))));
-            /* the least value over [0, Z]: at the vertex clamped where
-             * the curvature is well kept (cv); for a2 >= 0 else, the
-             * tangent at 0 below it; concave: at an end */
+            /* the least value over [0, Z]: next to the vertex where the
+             * curvature is well kept (cv); for a2 >= 0 else, the tangent
+             * at 0 below it; concave: at an end */
             const __mmask8 cx = _mm512_mask_cmp_pd_mask(tf, a2, zero, _CMP_GE_OQ);
             const __m512d Qt = _mm512_add_pd(a0, _mm512_min_pd(_mm512_mul_pd(a1, Z), zero));
             const __m512d Qmin = _mm512_mask_mov_pd(
@@ -860,38 +909,70 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
             /* z's range: Z, or to zv */
             const __m512d W = _mm512_add_pd(Z, _mm512_mask_mov_pd(zero, cv, _mm512_abs_pd(zv)));
             const __m512d M = _mm512_add_pd(
-                _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(4.0), S), dpos),
+                _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(4.0), S), dp),
                 _mm512_mul_pd(tiny_m,
                               _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(a0), S),
                                             _mm512_mul_pd(W, _mm512_add_pd(
                                                                  _mm512_add_pd(A1, _mm512_abs_pd(a1)),
                                                                  _mm512_mul_pd(_mm512_abs_pd(a2), W))))));
-            const __m512d cap = _mm512_add_pd(thr, M);
-            /* NaN (none expected) compares false: the run stays */
-            const __mmask8 out = _mm512_mask_cmp_pd_mask(tf, _mm512_sub_pd(Qmin, M), thr, _CMP_GT_OQ);
-            take = (__mmask8)(inc & ~out);
+            /* NaN (none expected) in ql keeps the run */
+            t->ql = _mm512_mask_mov_pd(t->ql, tf, _mm512_sub_pd(Qmin, M));
+            t->M = M;
+            t->zv = zv;
+            t->ia2 = ia2;
+            t->Qv = _mm512_add_pd(a0, _mm512_mul_pd(zv, _mm512_add_pd(a1, _mm512_mul_pd(a2, zv))));
+            t->dl = _mm512_add_pd(
+                _mm512_mul_pd(big_m, _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(zv)),
+                                                   _mm512_mul_pd(A1, ia2))),
+                eps);
+            t->cv = cv;
             {
-                /* within rho of the vertex: a2 (z - zv)^2 <= cap - Q(zv) */
-                const __m512d Qv = _mm512_add_pd(a0, _mm512_mul_pd(zv, _mm512_add_pd(a1, _mm512_mul_pd(a2, zv))));
-                const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(
-                    _mm512_div_pd(_mm512_sub_pd(cap, Qv), a2), zero));
-                const __m512d del = _mm512_add_pd(
-                    _mm512_mul_pd(big_m, _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(zv)),
-                                                       _mm512_add_pd(rho, _mm512_div_pd(A1, a2)))),
-                    eps);
-                const __m512d zl = _mm512_sub_pd(_mm512_sub_pd(zv, rho), del);
-                const __m512d zh = _mm512_add_pd(_mm512_add_pd(zv, rho), del);
-                /* finite ends only (else the whole run) */
-                const __mmask8 fin = _mm512_mask_cmp_pd_mask(
-                    cv, _mm512_sub_pd(_mm512_sub_pd(zh, zl), _mm512_sub_pd(zh, zl)), zero, _CMP_EQ_OQ);
-                xlo = _mm512_mask_max_pd(xlo, fin, xlo, _mm512_add_pd(fs, rceil(zl)));
-                xhi = _mm512_mask_min_pd(xhi, fin, xhi, _mm512_add_pd(fs, rfloor(zh)));
+                const __mmask8 lt = _mm512_mask_cmp_pd_mask(cv, Qq, qb, _CMP_LT_OQ);
+                qb = _mm512_mask_mov_pd(qb, lt, Qq);
+                xb = _mm512_mask_mov_pd(xb, lt, _mm512_add_pd(fs, _mm512_mask_mov_pd(zf, fc, zc)));
             }
         }
+    }
+    {
+        /* pass 2: the exact cost at the pick (a control of the box) */
+        const __mmask8 pm = (__mmask8)(_mm512_mask_cmp_pd_mask(good, qb, s->inf, _CMP_LT_OQ) &
+                                       _mm512_cmp_pd_mask(xb, blo, _CMP_GE_OQ) &
+                                       _mm512_cmp_pd_mask(xb, bhi, _CMP_LE_OQ));
+        if (pm) {
+            const __m512d c2 = cost_of(s, tau_of(s, xb), pm, 0, 0);
+            const __mmask8 lt = _mm512_mask_cmp_pd_mask(pm, c2, *best, _CMP_LT_OQ);
+            *best = _mm512_mask_mov_pd(*best, lt, c2);
+            *cst = _mm512_mask_mov_pd(*cst, lt, xb);
+            *thr = _mm512_mask_mov_pd(
+                *thr, lt, _mm512_add_pd(_mm512_add_pd(*best, _mm512_mul_pd(rel, _mm512_abs_pd(*best))), tM));
+        }
+    }
+    th = *thr;
+    /* pass 3: the runs that can still reach thr, and their controls */
+    for (k = 0; k < nt; k++) {
+        const tight_run *t = &tr[k];
+        const __mmask8 take = (__mmask8)(t->inc & ~_mm512_cmp_pd_mask(t->ql, th, _CMP_GT_OQ));
+        const __mmask8 rc = (__mmask8)(take & t->cv);
+        __m512d xlo = t->fs, xhi = t->cb;
+        if (!take)
+            continue;
         KP_N(runs_kept, __builtin_popcount(take));
+        if (rc) {
+            /* within rho of the vertex: a2 (z - zv)^2 <= thr + M - Q(zv) */
+            const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(
+                _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(th, t->M), t->Qv), t->ia2), zero));
+            const __m512d del = _mm512_add_pd(t->dl, _mm512_mul_pd(big_m, rho));
+            const __m512d zl = _mm512_sub_pd(_mm512_sub_pd(t->zv, rho), del);
+            const __m512d zh = _mm512_add_pd(_mm512_add_pd(t->zv, rho), del);
+            /* finite ends only (else the whole run) */
+            const __mmask8 fin = _mm512_mask_cmp_pd_mask(
+                rc, _mm512_sub_pd(_mm512_sub_pd(zh, zl), _mm512_sub_pd(zh, zl)), zero, _CMP_EQ_OQ);
+            xlo = _mm512_mask_max_pd(xlo, fin, xlo, _mm512_add_pd(t->fs, rceil(zl)));
+            xhi = _mm512_mask_min_pd(xhi, fin, xhi, _mm512_add_pd(t->fs, rfloor(zh)));
+        }
         l = _mm512_mask_min_pd(l, take, l, xlo);
         h = _mm512_mask_max_pd(h, take, h, xhi);
-        v = _mm512_mask_min_pd(v, take, v, run[r].v);
+        v = _mm512_mask_min_pd(v, take, v, t->v);
     }
     *hl = l;
     *hh = h;
@@ -1011,6 +1092,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
             if (!nearest) {
                 cell[it].i = ii;
                 cell[it].j = jj;
+                cell[it].e = e;
                 cell[it].tiny = tiny;
             }
             if (tiny) {
@@ -1066,19 +1148,20 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
          * every control that can reach or tie the minimum lies in a run
          * whose bound is at most that cost (with margins) */
         const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
-        const __m512d cst = _mm512_min_pd(_mm512_max_pd(xm, blo), bhi);
+        __m512d cst = _mm512_min_pd(_mm512_max_pd(xm, blo), bhi);
         const __mmask8 have = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_LT_OQ) &
                                          _mm512_cmp_pd_mask(blo, bhi, _CMP_LE_OQ));
-        const __m512d best = cost_of(s, tau_of(s, cst), have, nearest, 0);
+        __m512d best = cost_of(s, tau_of(s, cst), have, nearest, 0);
         const __mmask8 good = _mm512_mask_cmp_pd_mask(have, best, inf, _CMP_LT_OQ);
-        const __m512d thr = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
+        __m512d thr = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
         /* no bound is finite: every control reads +inf */
         const __mmask8 dead = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_EQ_OQ));
         __m512d lo2, hi2;
         /* pass 2: the hull of the runs whose bound is <= thr, and the least
          * V they read */
         if (!nearest) {
-            runs_tight(s, run, cell, it, good, thr, At, Bt, Aw, Bw, uv, dv, dc, eps,
+            runs_tight(s, run, cell, it, good, &thr, &best, &cst, blo, bhi, rel, tM, x0, At, Bt,
+                       Aw, Bw, uv, dv, dc, eps,
                        rr, &hl, &hh, &Vh);
         } else {
             /* two sets of accumulators (even and odd runs), so that the
