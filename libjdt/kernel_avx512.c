@@ -766,6 +766,12 @@ TGT INL __m512d runs_node_q(const kern_grid *K, const scan *s, __mmask8 m,
     return _mm512_mask_i64gather_pd(s->inf, m, k, K->C, 8);
 }
 
+/* x (2 - a x): a Newton step towards 1/a from x */
+TGT INL __m512d rnewton(__m512d a, __m512d x)
+{
+    return _mm512_mul_pd(x, _mm512_fnmadd_pd(a, x, _mm512_set1_pd(2.0)));
+}
+
 /* A run's tight bound, kept from runs_tight's first pass to its last:
  * the lanes that test it (inc), its lower bound ql, and for the lanes
  * convex enough (cv) its quadratic's margin, vertex, value there and
@@ -888,7 +894,8 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
             const __mmask8 cv = _mm512_mask_cmp_pd_mask(tf, a2, hdc, _CMP_GE_OQ);
             /* one division a run (1/a2): the vertex, the reach and its
              * margin take its products, whose rounding the margins hold */
-            const __m512d ia2 = _mm512_div_pd(one, a2);
+            /* 1/a2 to a few ulps: rcp14 and two Newton steps */
+            const __m512d ia2 = rnewton(a2, rnewton(a2, _mm512_rcp14_pd(a2)));
             const __m512d zv = _mm512_mul_pd(_mm512_sub_pd(zero, a1), _mm512_mul_pd(_mm512_set1_pd(0.5), ia2));
             /* convex: the least of the run's controls is next to the
              * vertex */
