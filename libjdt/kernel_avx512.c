@@ -714,6 +714,7 @@ typedef struct runs_cell {
  * does not apply (kern_runs_take). */
 typedef struct runs_row {
     double bw, bt, ibw, ibt, mw, mt, sg, tmag;
+    double dc, idc; /* dt P's curvature over controls, and 1/dc */
     int32_t cap; /* runs a lane can have over [lo - 1, hi + 1] */
     int ok;
 } runs_row;
@@ -734,6 +735,12 @@ static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
     r->mt = (3.0 * (fabs(K->thmin) + fabs(K->thmax)) + 2.0 * wabs * K->dt) * K->ihth +
             (double)K->nth;
     r->tmag = tau_mag(K);
+    {
+        /* runs_bound's dc, the same operations in scalar */
+        const double a1c = K->hu * R->inv_a1;
+        r->dc = (K->dt * R->q2) * (a1c * a1c);
+        r->idc = 1.0 / r->dc;
+    }
 }
 
 TGT INL __m512d rfloor(__m512d x)
@@ -1039,8 +1046,8 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d ru = _mm512_roundscale_pd(uv, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
     const __m512d Pv = crit(av, c);
     const __m512d dv = _mm512_mul_pd(c->dt, Pv);
-    const __m512d a1c = _mm512_mul_pd(s->hu, c->ia1);
-    const __m512d dc = _mm512_mul_pd(_mm512_mul_pd(c->dt, c->q2), _mm512_mul_pd(a1c, a1c));
+    /* the row's (runs_setup) */
+    const __m512d dc = _mm512_set1_pd(rr->dc);
     __m512d th2, w2;
     const __m512d af = step(tau_of(s, lod), c, &th2, &w2), al = step(tau_of(s, hid), c, &th2, &w2);
     const __m512d A = alpha_mag(s, af, al, av, tmag);
@@ -1201,7 +1208,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
             const __m512d rhs = _mm512_add_pd(
                 _mm512_sub_pd(_mm512_sub_pd(thr, Vh), dv),
                 _mm512_mul_pd(_mm512_set1_pd(1e-12), _mm512_add_pd(_mm512_abs_pd(Vh), _mm512_abs_pd(dv))));
-            const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_div_pd(rhs, dc), s->zero));
+            const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_mul_pd(rhs, _mm512_set1_pd(rr->idc)), s->zero));
             const __m512d del = _mm512_add_pd(
                 _mm512_mul_pd(_mm512_set1_pd(1e-9),
                               _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(uv)), rho)), eps);
