@@ -40,7 +40,7 @@
 #include <stdio.h>
 #include <time.h>
 #include <x86intrin.h>
-#define KP_PHASES(X) X(runs) X(walk) X(post) X(band) X(scan) X(rows)
+#define KP_PHASES(X) X(prep) X(walk) X(post) X(band) X(scan) X(rows)
 #define KP_COUNTS(X)                                                          \
     X(rows_n) X(rows_runs) X(vectors) X(vectors_runs) X(lanes) X(lanes_runs) X(steps)       \
     X(vectors_scanned) X(lanes_scanned) X(controls_scanned) X(lanes_one)      \
@@ -995,12 +995,27 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
 
 /* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
  * their controls [lod, hid]. */
-TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
-                        __mmask8 valid, __m512d lod, __m512d hid, __m512d *l2,
-                        __m512d *h2, __m512d *ub, int nearest)
+/* A lane group's state from runs_prep to runs_walk: the positions'
+ * offsets, eps, the controls surely in the box, P's vertex, the costs'
+ * rounding, the lanes the search takes, the first cost b0 and its
+ * control, the walk's controls, and its first crossings and node
+ * indices.  A row's groups are prepared in one pass before their walks
+ * (runs_rows), so that the set-ups' latencies (a cost, a square root)
+ * overlap instead of holding back each walk. */
+typedef struct runs_vec {
+    __m512d Aw, At, eps, ilo, ihi, uv, ru, dv, tM, lod, hid, b0, c0, wlo, whi, nbw, nbt;
+    __m512i ii, jj, kk;
+    __mmask8 ok;
+} runs_vec;
+
+/* The run search's set-up for the lanes in valid, over their controls
+ * [lod, hid] (s holds their nodes' constants, rows_load), into *v. */
+TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
+                       __mmask8 valid, __m512d lod, __m512d hid, runs_vec *v,
+                       int nearest)
 {
     const bcast *c = &s->c;
-    const __m512d one = s->one, inf = s->inf, ninf = _mm512_set1_pd(-INFINITY);
+    const __m512d one = s->one, inf = s->inf;
     const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
     const __m512d iBw = _mm512_set1_pd(rr->ibw), iBt = _mm512_set1_pd(rr->ibt);
     /* crossings are |1/B| controls apart; the node index moves by sg */
@@ -1027,7 +1042,6 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                                     _mm512_add_pd(_mm512_set1_pd((double)K->nu),
                                                   _mm512_mul_pd(tmag, _mm512_set1_pd(K->ihu))))),
         _mm512_set1_pd(1e-9));
-    const __m512d eps2 = _mm512_add_pd(eps, eps);
     /* the controls surely in the box: positions in [0, n - 1] */
     const __m512d xw0 = _mm512_mul_pd(_mm512_sub_pd(s->zero, Aw), iBw);
     const __m512d xw1 = _mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd((double)(K->nw - 1)), Aw), iBw);
@@ -1067,9 +1081,40 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         _mm512_cmp_pd_mask(dc, _mm512_set1_pd(0x1p-1000), _CMP_GT_OQ) &
         _mm512_cmp_pd_mask(dc, inf, _CMP_LT_OQ) &
         _mm512_cmp_pd_mask(_mm512_sub_pd(tM, tM), s->zero, _CMP_EQ_OQ));
-    /* from control lo - 1 to hi + 1, so that the nodes of lo and hi are
-     * among the runs */
-    const __m512d x0 = _mm512_sub_pd(lod, one), x1 = _mm512_add_pd(hid, one);
+    /* A first cost b0, at P's vertex (clamped into the controls surely in
+     * the box): no control x with dt P(x) + V_{k+1}'s minimum above it
+     * (with the margins of thr below) can reach the minimum, so the walk
+     * takes only those around the vertex where dc (x - uv)^2 <= b0 - dv -
+     * Vmin (the narrowing's margins).  Vmin is known where K->vlow or the
+     * band tables are (else no cut). */
+    const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
+    const __m512d c0 = _mm512_min_pd(_mm512_max_pd(ru, blo), bhi);
+    const __mmask8 h0m = (__mmask8)(ok & _mm512_cmp_pd_mask(blo, bhi, _CMP_LE_OQ));
+    const __m512d b0 = cost_of(s, tau_of(s, c0), h0m, nearest, 0);
+    __m512d wlo = lod, whi = hid;
+    {
+        const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
+        const __m512d t0 = _mm512_add_pd(_mm512_add_pd(b0, _mm512_mul_pd(rel, _mm512_abs_pd(b0))), tM);
+        const __m512d rhs = _mm512_add_pd(
+            _mm512_sub_pd(_mm512_sub_pd(t0, vmin), dv),
+            _mm512_mul_pd(_mm512_set1_pd(1e-12), _mm512_add_pd(_mm512_abs_pd(vmin), _mm512_abs_pd(dv))));
+        const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_mul_pd(rhs, _mm512_set1_pd(rr->idc)), s->zero));
+        const __m512d del = _mm512_add_pd(
+            _mm512_mul_pd(_mm512_set1_pd(1e-9),
+                          _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(uv)), rho)), eps);
+        /* a finite cut, from a finite cost */
+        const __mmask8 fin = _mm512_mask_cmp_pd_mask(
+            _mm512_mask_cmp_pd_mask(h0m, b0, inf, _CMP_LT_OQ), _mm512_sub_pd(rho, rho), s->zero,
+            _CMP_EQ_OQ);
+        wlo = _mm512_mask_max_pd(wlo, fin, wlo, rceil(_mm512_sub_pd(_mm512_sub_pd(uv, rho), del)));
+        whi = _mm512_mask_min_pd(whi, fin, whi, rfloor(_mm512_add_pd(_mm512_add_pd(uv, rho), del)));
+        /* the walk keeps c0's run */
+        wlo = _mm512_mask_min_pd(wlo, fin, wlo, c0);
+        whi = _mm512_mask_max_pd(whi, fin, whi, c0);
+    }
+    /* from control wlo - 1 to whi + 1, so that the nodes of wlo and whi
+     * are among the runs */
+    const __m512d x0 = _mm512_sub_pd(wlo, one), x1 = _mm512_add_pd(whi, one);
     __m512d jd = rfloor(_mm512_add_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, x0)), h0));
     __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), h0));
     __m512d nbw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(jd, hs), Aw), iBw);
@@ -1078,6 +1123,50 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
      * steps them with integer adds */
     __m512i ii = _mm512_cvttpd_epi64(id), jj = _mm512_cvttpd_epi64(jd);
     __m512i kk = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(id, s->nwd), jd));
+    v->Aw = Aw;
+    v->At = At;
+    v->eps = eps;
+    v->ilo = ilo;
+    v->ihi = ihi;
+    v->uv = uv;
+    v->ru = ru;
+    v->dv = dv;
+    v->tM = tM;
+    v->lod = lod;
+    v->hid = hid;
+    v->b0 = b0;
+    v->c0 = c0;
+    v->wlo = wlo;
+    v->whi = whi;
+    v->nbw = nbw;
+    v->nbt = nbt;
+    v->ii = ii;
+    v->jj = jj;
+    v->kk = kk;
+    v->ok = ok;
+    (void)x1;
+}
+
+/* rows_bound's [l2, h2] by the run search for the lane group that
+ * runs_prep left in *v (s holds its nodes' constants), and the cost *ub
+ * that every control outside them exceeds. */
+TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
+                       const runs_vec *v, __m512d *l2, __m512d *h2, __m512d *ub,
+                       int nearest)
+{
+    const __m512d one = s->one, inf = s->inf, ninf = _mm512_set1_pd(-INFINITY);
+    const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
+    const __m512d gw = _mm512_set1_pd(fabs(rr->ibw)), gt = _mm512_set1_pd(fabs(rr->ibt));
+    const __m512d Aw = v->Aw, At = v->At, eps = v->eps, eps2 = _mm512_add_pd(eps, eps);
+    const __m512d ilo = v->ilo, ihi = v->ihi, uv = v->uv, ru = v->ru, dv = v->dv, tM = v->tM;
+    const __m512d lod = v->lod, hid = v->hid, b0 = v->b0, c0 = v->c0;
+    const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
+    const __m512d dc = _mm512_set1_pd(rr->dc);
+    const __m512d rel = _mm512_set1_pd(4e-12);
+    const __mmask8 ok = v->ok;
+    const __m512d x0 = _mm512_sub_pd(v->wlo, one), x1 = _mm512_add_pd(v->whi, one);
+    __m512d nbw = v->nbw, nbt = v->nbt;
+    __m512i ii = v->ii, jj = v->jj, kk = v->kk;
     const __m512i sgq = _mm512_set1_epi64(rr->sg > 0.0 ? 1 : -1);
     const __m512i sgnq = _mm512_set1_epi64(rr->sg > 0.0 ? (long long)K->nw : -(long long)K->nw);
     const __m512i top_i = _mm512_set1_epi64(K->nth - 1), top_j = _mm512_set1_epi64(K->nw - 1);
@@ -1158,14 +1247,21 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
     {
         /* lanes the search finished */
         const __mmask8 done = (__mmask8)(ok & ~act);
-        /* the exact cost at a control in the box, near the least bound:
-         * every control that can reach or tie the minimum lies in a run
-         * whose bound is at most that cost (with margins) */
-        const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
-        __m512d cst = _mm512_min_pd(_mm512_max_pd(xm, blo), bhi);
+        /* the exact cost at a control in the box, near the least bound,
+         * or b0 where that is less: every control that can reach or tie
+         * the minimum lies in a run whose bound is at most that cost (with
+         * margins) */
+        const __m512d cx = _mm512_min_pd(_mm512_max_pd(xm, blo), bhi);
         const __mmask8 have = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_LT_OQ) &
                                          _mm512_cmp_pd_mask(blo, bhi, _CMP_LE_OQ));
-        __m512d best = cost_of(s, tau_of(s, cst), have, nearest, 0);
+        const __mmask8 need = _mm512_mask_cmp_pd_mask(have, cx, c0, _CMP_NEQ_OQ);
+        __m512d best = _mm512_mask_mov_pd(inf, have, b0), cst = c0;
+        if (need) {
+            const __m512d b1 = cost_of(s, tau_of(s, cx), need, nearest, 0);
+            const __mmask8 lt = _mm512_mask_cmp_pd_mask(need, b1, best, _CMP_LT_OQ);
+            best = _mm512_mask_mov_pd(best, lt, b1);
+            cst = _mm512_mask_mov_pd(cst, lt, cx);
+        }
         const __mmask8 good = _mm512_mask_cmp_pd_mask(have, best, inf, _CMP_LT_OQ);
         __m512d thr = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
         /* no bound is finite: every control reads +inf */
@@ -1232,6 +1328,16 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
         KP_NOW(kp3);
         KP_T(post, kp2, kp3);
     }
+}
+
+/* The run search for one lane group: runs_prep, then runs_walk. */
+TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
+                        __mmask8 valid, __m512d lod, __m512d hid, __m512d *l2,
+                        __m512d *h2, __m512d *ub, int nearest)
+{
+    runs_vec v;
+    runs_prep(K, s, rr, valid, lod, hid, &v, nearest);
+    runs_walk(K, s, rr, &v, l2, h2, ub, nearest);
 }
 
 /* The minimum of two running minima a and b (each of controls in
@@ -1341,6 +1447,45 @@ TGT INL void rows_load(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d t
     s->c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
 }
 
+/* The run search's bounds of a row's lane groups into wl, wh, wu (as
+ * kern_rows_avx512's first pass): RUNS_CHUNK groups' set-ups at a time,
+ * then their walks. */
+#define RUNS_CHUNK 16
+TGT INL void runs_rows(const kern_grid *K, scan *s, const kern_rows *R,
+                       const runs_row *rr, __m512d th, double *wl, double *wh,
+                       double *wu, int nearest)
+{
+    runs_vec rv[RUNS_CHUNK];
+    int32_t c0, t0;
+    for (c0 = 0; c0 < R->n; c0 += 8 * RUNS_CHUNK) {
+        const int32_t c1 = R->n - c0 > 8 * RUNS_CHUNK ? c0 + 8 * RUNS_CHUNK : R->n;
+        KP_NOW(kp0);
+        for (t0 = c0; t0 < c1; t0 += 8) {
+            const __mmask8 valid = rows_valid(R, t0);
+            __m512d lod, hid;
+            rows_load(R, t0, valid, th, s, &lod, &hid);
+            runs_prep(K, s, rr, valid, lod, hid, &rv[(t0 - c0) / 8], nearest);
+            KP_N(vectors, 1);
+            KP_N(vectors_runs, 1);
+            KP_N(lanes, __builtin_popcount(valid));
+            KP_N(lanes_runs, __builtin_popcount(valid));
+        }
+        {
+            KP_NOW(kp1);
+            KP_T(prep, kp0, kp1);
+        }
+        for (t0 = c0; t0 < c1; t0 += 8) {
+            const __mmask8 valid = rows_valid(R, t0);
+            __m512d lod, hid, l2, h2, ub;
+            rows_load(R, t0, valid, th, s, &lod, &hid);
+            runs_walk(K, s, rr, &rv[(t0 - c0) / 8], &l2, &h2, &ub, nearest);
+            _mm512_storeu_pd(wl + t0, l2);
+            _mm512_storeu_pd(wh + t0, h2);
+            _mm512_storeu_pd(wu + t0, ub);
+        }
+    }
+}
+
 /* In two passes over the row: every group's bound first (independent
  * groups, so that their latencies overlap), then every group's scan. */
 TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *R,
@@ -1367,6 +1512,13 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         runs_setup(K, R, &rr);
     KP_N(rows_n, 1);
     KP_N(rows_runs, K->runs && rr.ok && !K->B);
+    if (K->runs && rr.ok && !K->B) {
+        /* the run search alone */
+        if (K->interp == JDT_INTERP_NEAREST)
+            runs_rows(K, &s, R, &rr, th, wl, wh, wu, 1);
+        else
+            runs_rows(K, &s, R, &rr, th, wl, wh, wu, 0);
+    } else
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         __m512d lod, hid, av, u0, b0, l2, h2, ub;
@@ -1374,12 +1526,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         KP_N(vectors, 1);
         KP_N(lanes, __builtin_popcount(valid));
         rows_load(R, t0, valid, th, &s, &lod, &hid);
-        if (K->runs && rr.ok && !K->B) {
-            if (K->interp == JDT_INTERP_NEAREST)
-                runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub, 1);
-            else
-                runs_bound(K, &s, &rr, valid, lod, hid, &l2, &h2, &ub, 0);
-        } else if (K->B || K->vlow) {
+        if (K->B || K->vlow) {
             /* the control nearest P's vertex, clamped into [lo, hi] */
             av = _mm512_mul_pd(_mm512_sub_pd(s.zero, s.c.q1),
                                _mm512_mul_pd(_mm512_set1_pd(0.5), s.iq2));
@@ -1413,13 +1560,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         _mm512_storeu_pd(wu + t0, ub);
         {
             KP_NOW(kpv1);
-            if (K->runs && rr.ok && !K->B) {
-                KP_T(runs, kpv0, kpv1);
-                KP_N(vectors_runs, 1);
-                KP_N(lanes_runs, __builtin_popcount(valid));
-            } else {
-                KP_T(band, kpv0, kpv1);
-            }
+            KP_T(band, kpv0, kpv1);
         }
     }
     KP_NOW(kps0);

@@ -220,8 +220,8 @@ def split(solve: str, outdir: Path, stages: int) -> int:
 
     def row(name, fn):
         lines.append(f"| {name} | " + " | ".join(fn(r["counters"], r) for r in rows) + " |")
-    row("set-up: the lanes' positions, eps, the box, P's vertex",
-        lambda c, r: f"{(c['ticks_runs'] - c['ticks_walk'] - c['ticks_post']) / c['vectors_runs']:.0f}")
+    row("set-up: the lanes' positions, eps, the box, P's vertex, a first cost and the cut by it",
+        lambda c, r: f"{c['ticks_prep'] / c['vectors_runs']:.0f}")
     row("the walk over the runs",
         lambda c, r: f"{c['ticks_walk'] / c['vectors_runs']:.0f}")
     row("the exact cost, the hull (bilinear: the tight bound)",
