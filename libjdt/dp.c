@@ -386,6 +386,18 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
     kern_intervals(&c->kg, &R, sc->a0, c->nw, sc->lo, sc->hi, sc->kind);
     kern_rows_scan(&c->kg, Vnext, &R, V, sc->arg, sc->cost);
+    {
+        /* the common row, every node scanned: its controls as int16 in
+         * one pass that vectorises */
+        int32_t other = 0;
+        for (j = 0; j < c->nw; j++)
+            other |= sc->kind[j] ^ 1;
+        if (!other) {
+            for (j = 0; j < c->nw; j++)
+                ctrl[j] = (int16_t)sc->arg[j];
+            return;
+        }
+    }
     for (j = 0; j < c->nw; j++) {
         if (sc->kind[j] == 1) {
             ctrl[j] = (int16_t)sc->arg[j];

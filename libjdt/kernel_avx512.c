@@ -1062,9 +1062,11 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d dv = _mm512_mul_pd(c->dt, Pv);
     /* the row's (runs_setup) */
     const __m512d dc = _mm512_set1_pd(rr->dc);
-    __m512d th2, w2;
-    const __m512d af = step(tau_of(s, lod), c, &th2, &w2), al = step(tau_of(s, hid), c, &th2, &w2);
-    const __m512d A = alpha_mag(s, af, al, av, tmag);
+    /* alpha_mag's bound without the ends' alphas: |alpha| at any
+     * control is at most tmag |1/a1| (up to rounding), so this is no
+     * less than alpha_mag's max(|alpha|) + tmag |1/a1| */
+    const __m512d A = _mm512_add_pd(_mm512_abs_pd(av),
+                                    _mm512_mul_pd(_mm512_add_pd(tmag, tmag), _mm512_abs_pd(c->ia1)));
     /* rounding of the costs, far inside: 1e-12 of their terms */
     const __m512d tM = _mm512_mul_pd(
         _mm512_set1_pd(1e-12),
