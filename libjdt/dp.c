@@ -54,6 +54,7 @@ typedef struct dp_ctx {
     double hth, hw, hu, dt, half_dt2, tol;
     double idt, ihalf_dt2;          /* reciprocals, for node_fast's interval */
     int32_t nth, nw, nu;
+    int32_t nwp;                    /* nw rounded up to 8: row arrays' length */
     int fast;                       /* node_fast for stages k < N-2 */
     int prune;                      /* the AVX-512 chunk kernel prunes
                                        chunks (JDT_KERNEL=nodes) */
@@ -384,7 +385,7 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.kind = sc->kind;
     R.n = c->nw;
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
-    kern_intervals(&c->kg, &R, sc->a0, c->nw, sc->lo, sc->hi, sc->kind);
+    kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
     kern_rows_scan(&c->kg, Vnext, &R, V, sc->arg, sc->cost);
     {
         /* the common row, every node scanned: its controls as int16 in
@@ -446,7 +447,7 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
     if (fast || (c->fast && (to_terminal || last))) {
         /* the row's node states in one vectorised pass */
         const double *e = p->criterion == JDT_CRITERION_P1 ? r.taud1 : r.tau1;
-        kern_states(&c->task, &r, p->criterion, c->wnode, c->nw, sc->a0,
+        kern_states(&c->task, &r, p->criterion, c->wnode, c->nwp, sc->a0,
                     sc->q0, sc->q1);
         n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
         if (last) {
@@ -857,13 +858,17 @@ int jdt_solve(const jdt_problem *p, const char *path,
     if (c.band)
         c.bandtmp = malloc((size_t)threads * (size_t)(c.nw + KERN_BAND_COLS) * sizeof *c.bandtmp);
     tau = malloc((size_t)c.nu * sizeof *tau);
-    wnode = malloc((size_t)c.nw * sizeof *wnode);
+    /* the row arrays padded to a multiple of 8 nodes (nwp), so that
+     * kern_states and kern_intervals run whole vectors; the padding's
+     * nodes repeat the last dtheta3 and are never read */
+    c.nwp = (c.nw + 7) & ~(int32_t)7;
+    wnode = malloc((size_t)c.nwp * sizeof *wnode);
     sc = malloc((size_t)threads * sizeof *sc);
-    scratch = malloc((size_t)threads * (3u * (size_t)c.nw + (size_t)c.nu) *
+    scratch = malloc((size_t)threads * (3u * (size_t)c.nwp + (size_t)c.nu) *
                      sizeof *scratch);
     /* a thread's batch: work (16 doubles), best, a node; then lo, hi, idx,
      * arg and mask (4 bytes each), per dtheta3 node */
-    bper = (size_t)c.nw * (17u * sizeof(double) + sizeof(kern_node) +
+    bper = (size_t)c.nwp * (17u * sizeof(double) + sizeof(kern_node) +
                            5u * sizeof(int32_t) + sizeof(uint32_t));
     bper = (bper + 63u) / 64u * 64u; /* blocks a multiple of 64 bytes apart */
     if (c.prune || c.rows)
@@ -887,15 +892,17 @@ int jdt_solve(const jdt_problem *p, const char *path,
             tau[u] = c.au->min + (double)u * c.hu; /* as node_cost */
         for (j = 0; j < c.nw; j++)
             wnode[j] = axis_node(c.aw, c.hw, j);
+        for (; j < c.nwp; j++)
+            wnode[j] = wnode[c.nw - 1];
         for (t = 0; t < threads; t++) {
-            double *b = scratch + (size_t)t * (3u * (size_t)c.nw + (size_t)c.nu);
+            double *b = scratch + (size_t)t * (3u * (size_t)c.nwp + (size_t)c.nu);
             sc[t].a0 = b;
-            sc[t].q0 = b + c.nw;
-            sc[t].q1 = b + 2 * (size_t)c.nw;
-            sc[t].cost = b + 3 * (size_t)c.nw;
+            sc[t].q0 = b + c.nwp;
+            sc[t].q1 = b + 2 * (size_t)c.nwp;
+            sc[t].cost = b + 3 * (size_t)c.nwp;
             if (c.prune || c.rows) {
                 unsigned char *q = batch + (size_t)t * bper;
-                const size_t nw = (size_t)c.nw;
+                const size_t nw = (size_t)c.nwp;
                 sc[t].work = (double *)(void *)q;
                 sc[t].best = sc[t].work + 16 * nw;
                 sc[t].nodes = (kern_node *)(void *)(sc[t].best + nw);
