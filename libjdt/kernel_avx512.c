@@ -44,7 +44,7 @@
 #define KP_COUNTS(X)                                                          \
     X(rows_n) X(rows_runs) X(vectors) X(vectors_runs) X(lanes) X(lanes_runs) X(steps)       \
     X(vectors_scanned) X(lanes_scanned) X(controls_scanned) X(lanes_one)      \
-    X(runs_tested) X(runs_kept)
+    X(runs_tested) X(runs_kept) X(lane_steps)
 #define KP_ENUM(n) KP_##n,
 enum { KP_PHASES(KP_ENUM) KP_NT };
 enum { KP_COUNTS(KP_ENUM) KP_NC };
@@ -1184,6 +1184,7 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
     KP_NOW(kp1);
     /* pass 1: the runs in increasing control order, and the least bound */
     for (it = 0; act && it < cap; it++) {
+        KP_N(lane_steps, __builtin_popcount(act));
         const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
         const __mmask8 mw = _mm512_cmp_pd_mask(nbw, nbt, _CMP_LE_OQ);
         const __m512d fa = rceil(_mm512_sub_pd(e, eps)), cb = rfloor(_mm512_add_pd(e, eps));

@@ -193,63 +193,71 @@ def split(solve: str, outdir: Path, stages: int) -> int:
     prof = str(bdir / "tools" / "jdt-solve")
     rows = []
     with tempfile.TemporaryDirectory(dir=outdir) as tmp:
-        for interp in ("nearest", "bilinear"):
+        for interp, kernel in (("nearest", "best"), ("bilinear", "best"),
+                               ("nearest", "lanes, band bound")):
             args = ["--preset", "paper", "--interp", interp, "--threads", "1",
                     "--stages", str(stages)]
-            plain = run_case(solve, args, Path(tmp) / "s.jdtp")
+            env = dict(os.environ)
+            env.pop("JDT_KERNEL", None)
+            env.pop("JDT_PRUNE", None)
+            env.update(KERNEL_ENV[kernel])
+            plain = run_case(solve, args, Path(tmp) / "s.jdtp", KERNEL_ENV[kernel])
             t0 = time.perf_counter()
             pr = subprocess.run([prof] + args + ["-q", "-o", str(Path(tmp) / "p.jdtp")],
-                                check=True, capture_output=True, text=True)
+                                check=True, capture_output=True, text=True, env=env)
             wall = time.perf_counter() - t0
             kv = {}
             for line in pr.stderr.splitlines():
                 f = line.split()
                 if len(f) == 3 and f[0] == "jdt-profile":
                     kv[f[1]] = float(f[2])
-            if not kv.get("vectors_runs"):
-                raise SystemExit("bench --split: the profile build reported no run-search "
-                                 "vector (no AVX-512 kernel on this CPU?)")
-            rows.append({"interp": interp, "plain_wall_s": plain["wall_s"],
+            if not kv.get("vectors"):
+                raise SystemExit("bench --split: the profile build reported no vector of the "
+                                 "row kernel (no AVX-512 kernel on this CPU?)")
+            rows.append({"interp": interp, "kernel": kernel, "plain_wall_s": plain["wall_s"],
                          "profile_wall_s": wall, "counters": kv})
             print(json.dumps(rows[-1]), file=sys.stderr)
     lines = [f"Paper preset ({stages} stages), 1 thread: the run search's phases in "
              "time-stamp-counter ticks per vector of eight nodes (`-Dkernel_profile=true`, "
              "build-profile/), and what its bounds leave.", "",
-             "| | " + " | ".join(r["interp"] for r in rows) + " |",
+             "| | " + " | ".join(r["interp"] + ("" if r["kernel"] == "best" else
+                                                ", " + r["kernel"]) for r in rows) + " |",
              "|---|" + "---:|" * len(rows)]
 
     def row(name, fn):
-        lines.append(f"| {name} | " + " | ".join(fn(r["counters"], r) for r in rows) + " |")
-    row("set-up: the lanes' positions, eps, the box, P's vertex, a first cost and the cut by it",
-        lambda c, r: f"{c['ticks_prep'] / c['vectors_runs']:.0f}")
-    row("the walk over the runs",
-        lambda c, r: f"{c['ticks_walk'] / c['vectors_runs']:.0f}")
-    row("the exact cost, the hull (bilinear: the tight bound)",
-        lambda c, r: f"{c['ticks_post'] / c['vectors_runs']:.0f}")
-    row("the scan of the survivors (per vector, all vectors)",
-        lambda c, r: f"{c['ticks_scan'] / c['vectors']:.0f}")
-    row("rows the run search does not take: their bound (per such vector)",
-        lambda c, r: (f"{c['ticks_band'] / (c['vectors'] - c['vectors_runs']):.0f}"
-                      if c['vectors'] > c['vectors_runs'] else "-"))
-    row("walk steps a vector (the most runs of its lanes)",
-        lambda c, r: f"{c['steps'] / c['vectors_runs']:.2f}")
-    row("rows the run search takes", lambda c, r: f"{c['rows_runs'] / c['rows_n']:.1%}")
-    row("vectors that scan", lambda c, r: f"{c['vectors_scanned'] / c['vectors']:.1%}")
-    row("lanes whose one survivor is already costed",
-        lambda c, r: f"{c['lanes_one'] / c['lanes']:.1%}")
-    row("controls a scanned lane", lambda c, r: (
-        f"{c['controls_scanned'] / c['lanes_scanned']:.2f}" if c['lanes_scanned'] else "-"))
-    row("runs a lane within the cost (bilinear: tested by the tight bound)",
-        lambda c, r: f"{c['runs_tested'] / c['lanes_runs']:.2f}" if c['runs_tested'] else "-")
-    row("runs a lane kept by the tight bound",
-        lambda c, r: f"{c['runs_kept'] / c['lanes_runs']:.2f}" if c['runs_tested'] else "-")
-    row("kern_rows_avx512's share of the profiled run",
-        lambda c, r: f"{c['ticks_rows'] / c['process_ticks']:.0%}")
-    row("wall, profile build (s)", lambda c, r: f"{r['profile_wall_s']:.2f}")
-    row("wall, plain build (s)", lambda c, r: f"{r['plain_wall_s']:.2f}")
+        lines.append(f"| {name} | " + " | ".join(fn(r["counters"]) for r in rows) + " |")
+
+    def per(key, by, fmt="{:.0f}"):
+        """counter key over counter by, or - where by is 0"""
+        return lambda c: fmt.format(c[key] / c[by]) if c.get(by) else "-"
+
+    row("run search: set-up (positions, eps, the box, P's vertex, the first cost, the cut)",
+        per("ticks_prep", "vectors_runs"))
+    row("run search: the walk over the runs", per("ticks_walk", "vectors_runs"))
+    row("run search: the exact cost, the hull (bilinear: the tight bound)",
+        per("ticks_post", "vectors_runs"))
+    row("rows without the run search: the band or vlow bound (per such vector)",
+        lambda c: (f"{c['ticks_band'] / (c['vectors'] - c['vectors_runs']):.0f}"
+                   if c['vectors'] > c['vectors_runs'] else "-"))
+    row("the scan of the survivors (per vector, all vectors)", per("ticks_scan", "vectors"))
+    row("kern_rows_avx512's share of the profiled run", per("ticks_rows", "process_ticks", "{:.0%}"))
+    row("rows the run search takes", per("rows_runs", "rows_n", "{:.1%}"))
+    row("runs a lane walks", per("lane_steps", "lanes_runs", "{:.2f}"))
+    row("walk steps a vector (the most of its lanes)", per("steps", "vectors_runs", "{:.2f}"))
+    row("bilinear: runs a lane the tight bound tests", per("runs_tested", "lanes_runs", "{:.2f}"))
+    row("bilinear: runs a lane it keeps", per("runs_kept", "lanes_runs", "{:.2f}"))
+    row("lanes whose one survivor is already costed", per("lanes_one", "lanes", "{:.1%}"))
+    row("vectors that scan", per("vectors_scanned", "vectors", "{:.1%}"))
+    row("controls a scanned lane", per("controls_scanned", "lanes_scanned", "{:.2f}"))
+    lines.append("| wall, profile build (s) | " +
+                 " | ".join(f"{r['profile_wall_s']:.2f}" for r in rows) + " |")
+    lines.append("| wall, plain build (s) | " +
+                 " | ".join(f"{r['plain_wall_s']:.2f}" for r in rows) + " |")
     lines += ["", f"Counter: {rows[0]['counters']['tsc_hz'] / 1e9:.2f} GHz; a pair of reads "
-              f"costs {rows[0]['counters']['timer_pair_ticks']:.0f} ticks, and the profile "
-              "build's timers slow it (its wall against the plain build's above)."]
+              f"costs {rows[0]['counters']['timer_pair_ticks']:.0f} ticks. The timers slow the "
+              "profile build (its wall against the plain build's above) and hold back the "
+              "overlap of one phase with the next, so the phases' ticks are indicative; the "
+              "counts are exact."]
     text = "\n".join(lines)
     print(text)
     (outdir / "split.json").write_text(json.dumps(rows, indent=2) + "\n")
