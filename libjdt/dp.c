@@ -54,7 +54,7 @@ typedef struct dp_ctx {
     double hth, hw, hu, dt, half_dt2, tol;
     double idt, ihalf_dt2;          /* reciprocals, for node_fast's interval */
     int32_t nth, nw, nu;
-    int32_t nwp;                    /* nw rounded up to 8: row arrays' length */
+    int32_t nwp;                    /* nw rounded up to 16: row arrays' length */
     int fast;                       /* node_fast for stages k < N-2 */
     int prune;                      /* the AVX-512 chunk kernel prunes
                                        chunks (JDT_KERNEL=nodes) */
@@ -858,10 +858,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
     if (c.band)
         c.bandtmp = malloc((size_t)threads * (size_t)(c.nw + KERN_BAND_COLS) * sizeof *c.bandtmp);
     tau = malloc((size_t)c.nu * sizeof *tau);
-    /* the row arrays padded to a multiple of 8 nodes (nwp), so that
-     * kern_states and kern_intervals run whole vectors; the padding's
-     * nodes repeat the last dtheta3 and are never read */
-    c.nwp = (c.nw + 7) & ~(int32_t)7;
+    /* the row arrays padded to a multiple of 16 nodes (nwp), so that
+     * kern_states and kern_intervals run whole vectors (16 int32 lanes
+     * for the intervals) without a scalar tail; the padding's nodes
+     * repeat the last dtheta3 and are never read */
+    c.nwp = (c.nw + 15) & ~(int32_t)15;
     wnode = malloc((size_t)c.nwp * sizeof *wnode);
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = malloc((size_t)threads * (3u * (size_t)c.nwp + (size_t)c.nu) *
