@@ -451,13 +451,12 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
                     sc->q0, sc->q1);
         n.q[2] = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
         if (last) {
-            /* the instantaneous P's first minimum; the terminal cost */
-            for (j = 0; j < c->nw; j++) {
-                row_node(c, sc, j, &n);
-                ctrl[j] = (int16_t)kern_last_argmin(c->au->min, c->hu, c->nu, n.a0,
-                                                    n.inv_a1, n.q);
-                V[j] = fabs(n.w) <= c->tol ? 0.0 : INFINITY;
-            }
+            /* the instantaneous P's first minimum (V as the row's
+             * scratch); the terminal cost */
+            kern_last_row(c->au->min, c->hu, c->nu, n.inv_a1, n.q[2], c->nw, sc->a0,
+                          sc->q0, sc->q1, V, ctrl);
+            for (j = 0; j < c->nw; j++)
+                V[j] = fabs(c->wnode[j]) <= c->tol ? 0.0 : INFINITY;
             return 1;
         }
         if (to_terminal) {

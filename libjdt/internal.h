@@ -269,12 +269,14 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
  * K->isa's kernel. */
 double kern_min(const kern_grid *K, const double *v, int32_t n);
 
-/* The last stage's control of a node: the first u of least
- * P(alpha(tau3)) over tau3 = tmin + u hu, u = 0..nu-1, with
- * control_alpha's and P's operations, as the reference loop finds it
- * (strict <; -1 if no P is < +inf). */
-int32_t kern_last_argmin(double tmin, double hu, int32_t nu, double a0,
-                         double inv_a1, const double q[3]);
+/* The last stage's controls of a row's n nodes: arg[j] is the first u of
+ * least P(alpha(tau3)) over tau3 = tmin + u hu, u = 0..nu-1 (nu <=
+ * 32767), with control_alpha's and P's operations (q0v[j], q1v[j], q2),
+ * as the reference loop finds it (strict <; -1 if no P is < +inf), and
+ * best[j] that P. */
+void kern_last_row(double tmin, double hu, int32_t nu, double inv_a1, double q2,
+                   int32_t n, const double *a0v, const double *q0v, const double *q1v,
+                   double *best, int16_t *arg);
 /* Row i of kern_grid.B (into out) and Bn (into outn) from the stage's
  * cost-to-go V (nth x nw nodes), a band of rows rows: out[j], outn[j]
  * for j in [0, nw); tmp holds nw + KERN_BAND_COLS doubles. */

@@ -294,59 +294,31 @@ double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
 }
 
 /* P at control u, with control_alpha's operations */
-static inline double last_P(double tmin, double hu, int32_t u, double a0,
-                            double inv_a1, const double q[3])
+/* A lane a node, the controls in increasing order with a strict <: the
+ * first u of least P per node, as the reference loop finds it; the
+ * loop over the row's nodes vectorises. */
+KERN_CLONES
+void kern_last_row(double tmin, double hu, int32_t nu, double inv_a1, double q2,
+                   int32_t n, const double *restrict a0v, const double *restrict q0v,
+                   const double *restrict q1v, double *restrict best,
+                   int16_t *restrict arg)
 {
-    const double alpha = control_alpha(tmin + (double)u * hu, a0, inv_a1);
-    return q[0] + alpha * (q[1] + alpha * q[2]);
-}
-
-#define LAST_KEEP(P, u, b, a) \
-    do {                      \
-        if ((P) < (b)) {      \
-            (b) = (P);        \
-            (a) = (u);        \
-        }                     \
-    } while (0)
-
-/* Four interleaved running minima (u mod 4), each the first of its own
- * controls, merged to the lowest index among the least: the same result
- * as one running minimum, with a quarter of its dependency chain. */
-int32_t kern_last_argmin(double tmin, double hu, int32_t nu, double a0,
-                         double inv_a1, const double q[3])
-{
-    double b0 = INFINITY, b1 = INFINITY, b2 = INFINITY, b3 = INFINITY, m = INFINITY;
-    int32_t a0i = -1, a1i = -1, a2i = -1, a3i = -1, u, l, arg = -1;
-    double b[4];
-    int32_t a[4];
-    for (u = 0; u + 3 < nu; u += 4) {
-        const double p0 = last_P(tmin, hu, u, a0, inv_a1, q);
-        const double p1 = last_P(tmin, hu, u + 1, a0, inv_a1, q);
-        const double p2 = last_P(tmin, hu, u + 2, a0, inv_a1, q);
-        const double p3 = last_P(tmin, hu, u + 3, a0, inv_a1, q);
-        LAST_KEEP(p0, u, b0, a0i);
-        LAST_KEEP(p1, u + 1, b1, a1i);
-        LAST_KEEP(p2, u + 2, b2, a2i);
-        LAST_KEEP(p3, u + 3, b3, a3i);
+    int32_t u, j;
+    for (j = 0; j < n; j++) {
+        best[j] = INFINITY;
+        arg[j] = -1;
     }
-    /* the tail into the chain of its own control (u mod 4) */
-    for (; u < nu; u++) {
-        const double p = last_P(tmin, hu, u, a0, inv_a1, q);
-        if ((u & 3) == 0)
-            LAST_KEEP(p, u, b0, a0i);
-        else if ((u & 3) == 1)
-            LAST_KEEP(p, u, b1, a1i);
-        else
-            LAST_KEEP(p, u, b2, a2i);
-    }
-    b[0] = b0, b[1] = b1, b[2] = b2, b[3] = b3;
-    a[0] = a0i, a[1] = a1i, a[2] = a2i, a[3] = a3i;
-    for (l = 0; l < 4; l++)
-        if (a[l] >= 0 && (b[l] < m || (b[l] == m && a[l] < arg))) {
-            m = b[l];
-            arg = a[l];
+    for (u = 0; u < nu; u++) {
+        const double tau3 = tmin + (double)u * hu;
+        const int16_t uu = (int16_t)u;
+        for (j = 0; j < n; j++) {
+            const double alpha = control_alpha(tau3, a0v[j], inv_a1);
+            const double P = q0v[j] + alpha * (q1v[j] + alpha * q2);
+            const int lt = P < best[j];
+            best[j] = lt ? P : best[j];
+            arg[j] = lt ? uu : arg[j];
         }
-    return arg;
+    }
 }
 
 /* Row i of the band-minimum tables: the rows' column minima, then

@@ -901,51 +901,63 @@ START_TEST(band_rows_match_definition)
 }
 END_TEST
 
-/* kern_last_argmin: the first u of least P, as one running minimum finds
- * it, also where many controls tie at the minimum (steps under tau3's ulp
- * repeat its values; q2 = 0 makes P flat) and where P is never < +inf. */
-START_TEST(last_argmin_first_of_ties)
+/* kern_last_row: per node the first u of least P, as one running minimum
+ * finds it, also where many controls tie at the minimum (steps under
+ * tau3's ulp repeat its values; q2 = 0 makes P flat) and where P is never
+ * < +inf; rows of 1 to 40 nodes, so that the vector loop and its tail
+ * both run. */
+START_TEST(last_row_first_of_ties)
 {
-    int round, tied = 0, none = 0;
-    const int nround = rounds(20000);
+    int round, tied = 0, none = 0, nodes = 0;
+    const int nround = rounds(4000);
     for (round = 0; round < nround; round++) {
         const int32_t nu = 1 + (int32_t)urand(0, 120);
+        const int32_t n = 1 + (int32_t)urand(0, 40);
         const double tmin = urand(-20, 20);
         const int kind = (int)urand(0, 4);
-        double q[3], hu, a0, ia1, b = INFINITY;
-        int32_t u, arg = -1, at = 0;
+        double hu, ia1, q2, a0[40], q0[40], q1[40], best[40];
+        int16_t got[40];
+        int32_t u, j;
         /* sub-ulp steps (adjacent controls share a tau3), or normal */
         hu = kind == 0 ? fabs(tmin) * 0x1p-52 * urand(0.05, 3.0) : urand(0.001, 1.0);
-        a0 = urand(-10, 10);
         ia1 = urand(0, 1) < 0.5 ? urand(0.1, 10) : -urand(0.1, 10);
-        q[0] = urand(-5, 5);
-        q[1] = urand(-5, 5);
-        q[2] = kind == 1 ? 0.0 : urand(-1, 5);
-        if (kind == 1 && urand(0, 1) < 0.5)
-            q[1] = 0.0; /* P constant: every control ties */
-        if (kind == 2 && urand(0, 1) < 0.3)
-            q[0] = urand(0, 1) < 0.5 ? INFINITY : NAN;
-        for (u = 0; u < nu; u++) {
-            const double tau3 = tmin + (double)u * hu;
-            const double alpha = (tau3 - a0) * ia1;
-            const double P = q[0] + alpha * (q[1] + alpha * q[2]);
-            if (P < b) {
-                b = P;
-                arg = u;
+        q2 = kind == 1 ? 0.0 : urand(-1, 5);
+        for (j = 0; j < n; j++) {
+            a0[j] = urand(-10, 10);
+            q0[j] = urand(-5, 5);
+            q1[j] = kind == 1 && urand(0, 1) < 0.5 ? 0.0 : urand(-5, 5); /* P constant */
+            if (kind == 2 && urand(0, 1) < 0.3)
+                q0[j] = urand(0, 1) < 0.5 ? INFINITY : NAN;
+        }
+        kern_last_row(tmin, hu, nu, ia1, q2, n, a0, q0, q1, best, got);
+        for (j = 0; j < n; j++) {
+            double b = INFINITY;
+            int32_t arg = -1, at = 0;
+            for (u = 0; u < nu; u++) {
+                const double tau3 = tmin + (double)u * hu;
+                const double alpha = (tau3 - a0[j]) * ia1;
+                const double P = q0[j] + alpha * (q1[j] + alpha * q2);
+                if (P < b) {
+                    b = P;
+                    arg = u;
+                }
             }
+            for (u = 0; u < nu; u++) {
+                const double alpha = (tmin + (double)u * hu - a0[j]) * ia1;
+                at += q0[j] + alpha * (q1[j] + alpha * q2) == b;
+            }
+            tied += arg >= 0 && at > 1;
+            none += arg < 0;
+            nodes++;
+            ck_assert_int_eq(got[j], arg);
+            if (arg >= 0)
+                ck_assert(best[j] == b);
         }
-        for (u = 0; u < nu; u++) {
-            const double alpha = (tmin + (double)u * hu - a0) * ia1;
-            at += q[0] + alpha * (q[1] + alpha * q[2]) == b;
-        }
-        tied += arg >= 0 && at > 1;
-        none += arg < 0;
-        ck_assert_int_eq(kern_last_argmin(tmin, hu, nu, a0, ia1, q), arg);
     }
-    fprintf(stderr, "last_argmin: %d rounds, %d with the minimum tied, %d with none\n",
-            nround, tied, none);
-    ck_assert_int_gt(tied, nround / 8);
-    ck_assert_int_gt(none, nround / 100);
+    fprintf(stderr, "last_row: %d nodes in %d rows, %d with the minimum tied, %d with none\n",
+            nodes, nround, tied, none);
+    ck_assert_int_gt(tied, nodes / 8);
+    ck_assert_int_gt(none, nodes / 100);
 }
 END_TEST
 
@@ -1071,7 +1083,7 @@ int main(void)
     tcase_add_test(tc, runs_corner_nodes);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, intervals_hold_every_inbox_control);
-    tcase_add_test(tc, last_argmin_first_of_ties);
+    tcase_add_test(tc, last_row_first_of_ties);
     tcase_add_test(tc, crc32c_same_everywhere);
     suite_add_tcase(s, tc);
     return test_run(s);
