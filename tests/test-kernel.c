@@ -788,7 +788,10 @@ START_TEST(runs_corner_nodes)
         kern_grid K;
         kern_rows R;
         kern_node nd;
-        double w, a0, q0 = 0.0, q1 = 0.0, best, work[3 * 8], bb, x, y;
+        /* P all but flat (V decides), its vertex at control 20 (alpha -5),
+         * away from control 40: the first cost, at the vertex, must not
+         * find the corner node by itself */
+        double w, a0, q0 = 0.0, q1 = 1e-39, best, work[3 * 8], bb, x, y;
         int32_t lo = 0, hi = NU - 1, arg, u, ci, cj, b, low;
         memset(&K, 0, sizeof K);
         K.interp = JDT_INTERP_NEAREST;
