@@ -816,19 +816,21 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
                         __m512d bhi, __m512d rel, __m512d tM,
                         __m512d x0, __m512d At, __m512d Bt, __m512d Aw,
                         __m512d Bw, __m512d uv, __m512d dv, __m512d dc,
-                        __m512d eps, const runs_row *rr, __m512d *hl,
+                        __m512d eps, __m512d aop, const runs_row *rr, __m512d *hl,
                         __m512d *hh, __m512d *Vh)
 {
     const __m512d zero = s->zero, one = s->one, two = _mm512_set1_pd(2.0);
     const __m512d tiny_m = _mm512_set1_pd(1e-12), big_m = _mm512_set1_pd(1e-9);
     /* the positions' error (in nodes): their rounding here and in the
-     * lanes (dround), plus the runs' eps, in nodes, for the controls
-     * within eps of a crossing */
+     * lanes (dround: 1e-12 of the positions' magnitudes, and of alpha's
+     * operands aop, in controls, times the slopes), plus the runs' eps, in
+     * nodes, for the controls within eps of a crossing */
+    const __m512d BtBwa = _mm512_add_pd(_mm512_abs_pd(Bt), _mm512_abs_pd(Bw));
     const __m512d dround = _mm512_mul_pd(
-        tiny_m, _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(At), _mm512_abs_pd(Aw)),
-                              _mm512_set1_pd(rr->mt + rr->mw)));
-    const __m512d dpos = _mm512_add_pd(
-        _mm512_mul_pd(eps, _mm512_add_pd(_mm512_abs_pd(Bt), _mm512_abs_pd(Bw))), dround);
+        tiny_m, _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(At), _mm512_abs_pd(Aw)),
+                                            _mm512_set1_pd(rr->mt + rr->mw)),
+                              _mm512_mul_pd(aop, BtBwa)));
+    const __m512d dpos = _mm512_add_pd(_mm512_mul_pd(eps, BtBwa), dround);
     const __m512d BtBw = _mm512_mul_pd(Bt, Bw);
     const __m512d hdc = _mm512_mul_pd(_mm512_set1_pd(0.5), dc);
     const __m512d thr0 = *thr;
@@ -1273,8 +1275,13 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
         /* pass 2: the hull of the runs whose bound is <= thr, and the least
          * V they read */
         if (!nearest) {
+            /* alpha's operands in controls (as in eps) */
+            const __m512d aop = _mm512_add_pd(
+                _mm512_set1_pd((double)K->nu),
+                _mm512_mul_pd(_mm512_add_pd(_mm512_set1_pd(rr->tmag), _mm512_abs_pd(s->c.a0)),
+                              _mm512_set1_pd(K->ihu)));
             runs_tight(s, run, cell, it, good, &thr, &best, &cst, blo, bhi, rel, tM, x0, At, Bt,
-                       Aw, Bw, uv, dv, dc, eps,
+                       Aw, Bw, uv, dv, dc, eps, aop,
                        rr, &hl, &hh, &Vh);
         } else {
             /* two sets of accumulators (even and odd runs), so that the
