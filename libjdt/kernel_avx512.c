@@ -997,6 +997,22 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
 
 /* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
  * their controls [lod, hid]. */
+/* Where dt P(x) + v <= t over controls x (dt P = dv + dc (x - uv)^2, dc
+ * the row's): |x - uv| <= rho, the returned half-width, widened by *del
+ * for the rounding of dv, dc and uv (NaN where t - v is not finite). */
+TGT INL __m512d reach(const scan *s, const runs_row *rr, __m512d t, __m512d v, __m512d dv,
+                      __m512d uv, __m512d eps, __m512d *del)
+{
+    const __m512d rhs = _mm512_add_pd(
+        _mm512_sub_pd(_mm512_sub_pd(t, v), dv),
+        _mm512_mul_pd(_mm512_set1_pd(1e-12), _mm512_add_pd(_mm512_abs_pd(v), _mm512_abs_pd(dv))));
+    const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_mul_pd(rhs, _mm512_set1_pd(rr->idc)), s->zero));
+    *del = _mm512_add_pd(
+        _mm512_mul_pd(_mm512_set1_pd(1e-9),
+                      _mm512_add_pd(_mm512_add_pd(s->one, _mm512_abs_pd(uv)), rho)), eps);
+    return rho;
+}
+
 /* A lane group's state from runs_prep to runs_walk: the positions'
  * offsets, eps, the controls surely in the box, P's vertex, the costs'
  * rounding, the lanes the search takes, the first cost b0 and its
@@ -1099,13 +1115,8 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     {
         const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
         const __m512d t0 = _mm512_add_pd(_mm512_add_pd(b0, _mm512_mul_pd(rel, _mm512_abs_pd(b0))), tM);
-        const __m512d rhs = _mm512_add_pd(
-            _mm512_sub_pd(_mm512_sub_pd(t0, vmin), dv),
-            _mm512_mul_pd(_mm512_set1_pd(1e-12), _mm512_add_pd(_mm512_abs_pd(vmin), _mm512_abs_pd(dv))));
-        const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_mul_pd(rhs, _mm512_set1_pd(rr->idc)), s->zero));
-        const __m512d del = _mm512_add_pd(
-            _mm512_mul_pd(_mm512_set1_pd(1e-9),
-                          _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(uv)), rho)), eps);
+        __m512d del;
+        const __m512d rho = reach(s, rr, t0, vmin, dv, uv, eps, &del);
         /* a finite cut, from a finite cost */
         const __mmask8 fin = _mm512_mask_cmp_pd_mask(
             _mm512_mask_cmp_pd_mask(h0m, b0, inf, _CMP_LT_OQ), _mm512_sub_pd(rho, rho), s->zero,
@@ -1311,13 +1322,8 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
             /* dt P + Vh <= thr within the hull: dc (x - uv)^2 <= rhs, with
              * margins for the rounding of dv, dc and uv (where dc is 0,
              * or rhs not finite, the hull alone) */
-            const __m512d rhs = _mm512_add_pd(
-                _mm512_sub_pd(_mm512_sub_pd(thr, Vh), dv),
-                _mm512_mul_pd(_mm512_set1_pd(1e-12), _mm512_add_pd(_mm512_abs_pd(Vh), _mm512_abs_pd(dv))));
-            const __m512d rho = _mm512_sqrt_pd(_mm512_max_pd(_mm512_mul_pd(rhs, _mm512_set1_pd(rr->idc)), s->zero));
-            const __m512d del = _mm512_add_pd(
-                _mm512_mul_pd(_mm512_set1_pd(1e-9),
-                              _mm512_add_pd(_mm512_add_pd(one, _mm512_abs_pd(uv)), rho)), eps);
+            __m512d del;
+            const __m512d rho = reach(s, rr, thr, Vh, dv, uv, eps, &del);
             const __mmask8 fin = _mm512_cmp_pd_mask(_mm512_sub_pd(rho, rho), s->zero, _CMP_EQ_OQ);
             lo2 = _mm512_mask_mov_pd(lod, fin, rceil(_mm512_sub_pd(_mm512_sub_pd(uv, rho), del)));
             hi2 = _mm512_mask_mov_pd(hid, fin, rfloor(_mm512_add_pd(_mm512_add_pd(uv, rho), del)));
