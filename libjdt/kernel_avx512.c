@@ -839,7 +839,12 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
     int32_t r, nt = 0, k;
     /* pass 1: the quadratics, and the pick */
     for (r = 0; r < it; r++) {
-        const __mmask8 inc = _mm512_mask_cmp_pd_mask(good, run[r].lb, thr0, _CMP_LE_OQ);
+        /* a run of bound +inf (every corner +inf, or off the grid) holds no
+         * finite cost: it stays out even where thr0 overflowed to +inf
+         * (its cell, maybe off the grid, is never read) */
+        const __mmask8 inc = _mm512_mask_cmp_pd_mask(
+            _mm512_mask_cmp_pd_mask(good, run[r].lb, thr0, _CMP_LE_OQ), run[r].lb, s->inf,
+            _CMP_LT_OQ);
         const __m512d fs = run[r].fs, cb = run[r].cb;
         tight_run *t = &tr[nt];
         __mmask8 tl;
