@@ -293,7 +293,6 @@ double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
     return r;
 }
 
-/* P at control u, with control_alpha's operations */
 /* A lane a node, the controls in increasing order with a strict <: the
  * first u of least P per node, as the reference loop finds it; the
  * loop over the row's nodes vectorises. */

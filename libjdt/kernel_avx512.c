@@ -782,7 +782,8 @@ TGT INL __m512d rnewton(__m512d a, __m512d x)
 /* A run's tight bound, kept from runs_tight's first pass to its last:
  * the lanes that test it (inc), its lower bound ql, and for the lanes
  * convex enough (cv) its quadratic's margin, vertex, value there and
- * curvature's reciprocal, the reach's margin less its rho term, its controls and V. */
+ * curvature's reciprocal, the reach's margin less its rho term, its
+ * controls and V. */
 typedef struct tight_run {
     __m512d ql, M, zv, Qv, ia2, dl, fs, cb, v;
     __mmask8 inc, cv;
@@ -906,9 +907,9 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
                                             _mm512_mul_pd(D, _mm512_mul_pd(fx0, fy0)))));
             /* convex enough: P's curvature at least half kept */
             const __mmask8 cv = _mm512_mask_cmp_pd_mask(tf, a2, hdc, _CMP_GE_OQ);
-            /* one division a run (1/a2): the vertex, the reach and its
-             * margin take its products, whose rounding the margins hold */
-            /* 1/a2 to a few ulps: rcp14 and two Newton steps */
+            /* 1/a2 to a few ulps (rcp14 and two Newton steps): the vertex,
+             * the reach and its margin take its products, whose rounding
+             * the margins hold */
             const __m512d ia2 = rnewton(a2, rnewton(a2, _mm512_rcp14_pd(a2)));
             const __m512d zv = _mm512_mul_pd(_mm512_sub_pd(zero, a1), _mm512_mul_pd(_mm512_set1_pd(0.5), ia2));
             /* convex: the least of the run's controls is next to the
@@ -1000,8 +1001,6 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
     *Vh = v;
 }
 
-/* rows_bound's [l2, h2] by the run search, for the lanes in valid, over
- * their controls [lod, hid]. */
 /* Where dt P(x) + v <= t over controls x (dt P = dv + dc (x - uv)^2, dc
  * the row's): |x - uv| <= rho, the returned half-width, widened by *del
  * for the rounding of dv, dc and uv (NaN where t - v is not finite). */
@@ -1026,7 +1025,7 @@ TGT INL __m512d reach(const scan *s, const runs_row *rr, __m512d t, __m512d v, _
  * (runs_rows), so that the set-ups' latencies (a cost, a square root)
  * overlap instead of holding back each walk. */
 typedef struct runs_vec {
-    __m512d Aw, At, eps, ilo, ihi, uv, ru, dv, tM, lod, hid, b0, c0, wlo, whi, nbw, nbt;
+    __m512d Aw, At, eps, blo, bhi, uv, ru, dv, tM, lod, hid, b0, c0, wlo, whi, nbw, nbt;
     __m512i ii, jj, kk;
     __mmask8 ok;
 } runs_vec;
@@ -1134,7 +1133,7 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     }
     /* from control wlo - 1 to whi + 1, so that the nodes of wlo and whi
      * are among the runs */
-    const __m512d x0 = _mm512_sub_pd(wlo, one), x1 = _mm512_add_pd(whi, one);
+    const __m512d x0 = _mm512_sub_pd(wlo, one);
     __m512d jd = rfloor(_mm512_add_pd(_mm512_add_pd(Aw, _mm512_mul_pd(Bw, x0)), h0));
     __m512d id = rfloor(_mm512_add_pd(_mm512_add_pd(At, _mm512_mul_pd(Bt, x0)), h0));
     __m512d nbw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(jd, hs), Aw), iBw);
@@ -1146,8 +1145,8 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     v->Aw = Aw;
     v->At = At;
     v->eps = eps;
-    v->ilo = ilo;
-    v->ihi = ihi;
+    v->blo = blo;
+    v->bhi = bhi;
     v->uv = uv;
     v->ru = ru;
     v->dv = dv;
@@ -1164,7 +1163,6 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     v->jj = jj;
     v->kk = kk;
     v->ok = ok;
-    (void)x1;
 }
 
 /* rows_bound's [l2, h2] by the run search for the lane group that
@@ -1178,9 +1176,9 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
     const __m512d gw = _mm512_set1_pd(fabs(rr->ibw)), gt = _mm512_set1_pd(fabs(rr->ibt));
     const __m512d Aw = v->Aw, At = v->At, eps = v->eps, eps2 = _mm512_add_pd(eps, eps);
-    const __m512d ilo = v->ilo, ihi = v->ihi, uv = v->uv, ru = v->ru, dv = v->dv, tM = v->tM;
+    const __m512d uv = v->uv, ru = v->ru, dv = v->dv, tM = v->tM;
     const __m512d lod = v->lod, hid = v->hid, b0 = v->b0, c0 = v->c0;
-    const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
+    const __m512d blo = v->blo, bhi = v->bhi;
     const __m512d dc = _mm512_set1_pd(rr->dc);
     const __m512d rel = _mm512_set1_pd(4e-12);
     const __mmask8 ok = v->ok;
