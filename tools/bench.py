@@ -98,41 +98,73 @@ def numpy_peer(solve: str, outdir: Path, nth: int, stages: int) -> dict:
             "runs": runs, "differ": differ, "agree": 1 - differ / lib.size}
 
 
+# item 6's grids: (name, theta3 nodes, dtheta3 nodes)
+HUGE_GRIDS = {"paper": (14811, 101), "theta3": (444301, 101), "dtheta3": (14811, 1001)}
+
+
 def huge(a, solve: str, outdir: Path) -> int:
-    """Item 6: theta3 30x finer than the paper's, a policy larger than RAM."""
+    """Item 6: the paper grid, theta3 30x finer (a policy larger than RAM)
+    and dtheta3 10x finer, each solved, traced and verified in turn, after
+    a check of free disk; one table of all three."""
     import shutil
-    nth = a.huge_theta3_n
-    # policy; scratch: two cost-to-go stages, two slabs, the band tables,
-    # the cell minima
-    need = 4096 + nth * 101 * 301 * 2 + nth * 101 * (16 + 4 + 16 + 8) + (1 << 26)
-    free = shutil.disk_usage(outdir).free
-    print(f"huge grid {nth} x 101 x 301: needs {need / 1e9:.1f} GB on disk "
-          f"(policy + cost-to-go scratch), {free / 1e9:.1f} GB free", file=sys.stderr)
-    if free < need:
-        print(f"bench: not enough free disk for the huge grid in {outdir}: "
-              f"{free / 1e9:.1f} GB free, {need / 1e9:.1f} GB needed; skipped", file=sys.stderr)
-        return 3
-    f = outdir / "huge.jdtp"
-    args = ["--preset", "paper", "--interp", a.huge_interp, "--theta3-n", str(nth),
-            "--threads", "2"]
-    r = run_case(solve, args, f)
-    t0 = time.perf_counter()
-    tr = subprocess.run([str(Path(solve).parent / "jdt-trace"), str(f), "--summary"],
-                        check=True, capture_output=True, text=True)
-    r["trace_wall_s"] = time.perf_counter() - t0
-    r["trace_summary"] = json.loads(tr.stdout)
-    t0 = time.perf_counter()
-    subprocess.run([str(Path(solve).parent / "jdt-trace"), str(f), "--verify"],
-                   check=True, capture_output=True, text=True)
-    r["verify_wall_s"] = time.perf_counter() - t0
-    r.update(grid=f"{nth} x 101 nodes x 301 stages", interp=a.huge_interp,
-             policy_bytes=f.stat().st_size,
-             pairs_per_s=nth * 101 * 300 * 101 / r["wall_s"])
-    if not a.keep_huge:
-        f.unlink()
-    (outdir / "huge.json").write_text(json.dumps(r, indent=2) + "\n")
-    print(json.dumps(r, indent=2))
-    print(f"\nwrote {outdir}/huge.json")
+    names = [n for n in a.huge_grids.split(",") if n]
+    bad = [n for n in names if n not in HUGE_GRIDS]
+    if bad or not names:
+        print(f"bench: --huge-grids: unknown grid {bad[0] if bad else '(none)'!r}; "
+              f"choose from {','.join(HUGE_GRIDS)}", file=sys.stderr)
+        return 2
+    rows = []
+    for name in names:
+        nth, nw = HUGE_GRIDS[name]
+        if name == "theta3" and a.huge_theta3_n:
+            nth = a.huge_theta3_n
+        # policy; scratch: two cost-to-go stages, two slabs, the band
+        # tables, the cell minima
+        need = 4096 + nth * nw * 301 * 2 + nth * nw * (16 + 4 + 16 + 8) + (1 << 26)
+        free = shutil.disk_usage(outdir).free
+        print(f"grid {nth} x {nw} x 301: needs {need / 1e9:.1f} GB on disk "
+              f"(policy + scratch), {free / 1e9:.1f} GB free", file=sys.stderr)
+        if free < need:
+            print(f"bench: not enough free disk for the {nth} x {nw} grid in {outdir}: "
+                  f"{free / 1e9:.1f} GB free, {need / 1e9:.1f} GB needed; skipped",
+                  file=sys.stderr)
+            return 3
+        f = outdir / f"huge-{name}.jdtp"
+        args = ["--preset", "paper", "--interp", a.huge_interp, "--theta3-n", str(nth),
+                "--dtheta3-n", str(nw), "--threads", "2"]
+        r = run_case(solve, args, f)
+        t0 = time.perf_counter()
+        tr = subprocess.run([str(Path(solve).parent / "jdt-trace"), str(f), "--summary"],
+                            check=True, capture_output=True, text=True)
+        r["trace_wall_s"] = time.perf_counter() - t0
+        r["trace_summary"] = json.loads(tr.stdout)
+        t0 = time.perf_counter()
+        subprocess.run([str(Path(solve).parent / "jdt-trace"), str(f), "--verify"],
+                       check=True, capture_output=True, text=True)
+        r["verify_wall_s"] = time.perf_counter() - t0
+        r.update(name=name, grid=f"{nth} x {nw} x 301", interp=a.huge_interp,
+                 policy_bytes=f.stat().st_size,
+                 pairs_per_s=nth * nw * 300 * 101 / r["wall_s"])
+        if not a.keep_huge:
+            f.unlink()
+        print(json.dumps(r), file=sys.stderr)
+        rows.append(r)
+    lines = [f"Item 6's grids ({a.huge_interp}, P1, 2 threads), each solved, traced "
+             "(`jdt-trace --summary`) and verified (`jdt-trace --verify`, every "
+             "stage's CRC) in turn; RssAnon and RssFile sampled every 20 ms.", "",
+             "| grid | policy | solve | peak RssAnon | peak RssFile | DP cost | traced cost | "
+             "`--verify` |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        t = r["trace_summary"]
+        lines.append(f"| {r['grid']} | {r['policy_bytes'] / 1e9:.2f} GB | {r['wall_s']:.1f} s | "
+                     f"{r['peak_rss_anon_mib']:.1f} MiB | {r['peak_rss_file_mib']:.0f} MiB | "
+                     f"{t['dp_cost']:.2f} | {t['traced_cost']:.2f} | {r['verify_wall_s']:.1f} s |")
+    text = "\n".join(lines)
+    (outdir / "huge.json").write_text(json.dumps(rows, indent=2) + "\n")
+    (outdir / "huge.md").write_text(text + "\n")
+    print(text)
+    print(f"\nwrote {outdir}/huge.json and huge.md")
     return 0
 
 
@@ -278,8 +310,12 @@ def main() -> int:
     ap.add_argument("--numpy-stages", type=int, default=31)
     ap.add_argument("--no-numpy", action="store_true")
     ap.add_argument("--huge", action="store_true",
-                    help="only the 30x finer theta3 grid (27 GB policy), solve + trace + verify")
-    ap.add_argument("--huge-theta3-n", type=int, default=444301)
+                    help="only item 6's grids (the paper's, theta3 30x finer: a 27 GB policy, "
+                         "dtheta3 10x finer), each solve + trace + verify")
+    ap.add_argument("--huge-grids", default="paper,theta3,dtheta3",
+                    help="which of them, comma-separated")
+    ap.add_argument("--huge-theta3-n", type=int, default=0,
+                    help="theta3 nodes of the 'theta3' grid (default 444301)")
     ap.add_argument("--huge-interp", default="bilinear")
     ap.add_argument("--keep-huge", action="store_true")
     ap.add_argument("--sweep", action="store_true",
