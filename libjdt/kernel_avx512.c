@@ -38,13 +38,14 @@
  * default: the macros below are then empty. */
 #if defined(JDT_KERN_PROFILE)
 #include <stdio.h>
+#include <stdlib.h>
 #include <time.h>
 #include <x86intrin.h>
 #define KP_PHASES(X) X(prep) X(walk) X(post) X(band) X(scan) X(rows)
 #define KP_COUNTS(X)                                                          \
     X(rows_n) X(rows_runs) X(vectors) X(vectors_runs) X(lanes) X(lanes_runs) X(steps)       \
     X(vectors_scanned) X(lanes_scanned) X(controls_scanned) X(lanes_one)      \
-    X(runs_tested) X(runs_kept) X(lane_steps)
+    X(runs_tested) X(runs_kept) X(lane_steps) X(reach_b0) X(reach_best) X(reach_lanes)
 #define KP_ENUM(n) KP_##n,
 enum { KP_PHASES(KP_ENUM) KP_NT };
 enum { KP_COUNTS(KP_ENUM) KP_NC };
@@ -69,9 +70,15 @@ static void kp_flush(void)
     memset(&kp_local, 0, sizeof kp_local);
 }
 
+/* JDT_PROFILE_REACH=1: also count the first cut's reach (runs_walk);
+ * off by default, since its work shifts the phases' ticks */
+static int kp_reach;
+
 __attribute__((constructor)) static void kp_init(void)
 {
+    const char *e = getenv("JDT_PROFILE_REACH");
     kp_start = __rdtsc();
+    kp_reach = e && strcmp(e, "1") == 0;
 }
 
 __attribute__((destructor)) static void kp_dump(void)
@@ -1347,6 +1354,27 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
         KP_NOW(kp3);
         KP_T(post, kp2, kp3);
     }
+#ifdef JDT_KERN_PROFILE
+    if (kp_reach) {
+        /* (JDT_PROFILE_REACH=1) the first cut's half-width (capped at the controls)
+         * from b0 and from the better cost *ub, in 1/1000 controls, over
+         * the lanes with both finite */
+        const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
+        const __m512d cap = _mm512_set1_pd((double)K->nu), best = *ub;
+        const __m512d ta = _mm512_add_pd(_mm512_add_pd(b0, _mm512_mul_pd(rel, _mm512_abs_pd(b0))), tM);
+        const __m512d tb = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
+        __m512d da, db;
+        const __m512d ra = _mm512_min_pd(reach(s, rr, ta, vmin, dv, uv, eps, &da), cap);
+        const __m512d rb = _mm512_min_pd(reach(s, rr, tb, vmin, dv, uv, eps, &db), cap);
+        const __mmask8 g2 = (__mmask8)(ok & _mm512_cmp_pd_mask(best, inf, _CMP_LT_OQ) &
+                                       _mm512_cmp_pd_mask(b0, inf, _CMP_LT_OQ) &
+                                       _mm512_cmp_pd_mask(_mm512_sub_pd(ra, ra), s->zero, _CMP_EQ_OQ) &
+                                       _mm512_cmp_pd_mask(_mm512_sub_pd(rb, rb), s->zero, _CMP_EQ_OQ));
+        KP_N(reach_b0, 1000.0 * _mm512_mask_reduce_add_pd(g2, ra));
+        KP_N(reach_best, 1000.0 * _mm512_mask_reduce_add_pd(g2, rb));
+        KP_N(reach_lanes, __builtin_popcount(g2));
+    }
+#endif
 }
 
 /* The run search for one lane group: runs_prep, then runs_walk. */

@@ -207,6 +207,17 @@ def sweep(solve: str, outdir: Path) -> int:
     return 0
 
 
+def parse_profile(text: str) -> dict:
+    """The "jdt-profile KEY VALUE" lines a -Dkernel_profile=true build
+    prints at exit."""
+    kv = {}
+    for line in text.splitlines():
+        f = line.split()
+        if len(f) == 3 and f[0] == "jdt-profile":
+            kv[f[1]] = float(f[2])
+    return kv
+
+
 def split(solve: str, outdir: Path, stages: int) -> int:
     """Where the AVX-512 row kernel's time goes: a second build with
     -Dkernel_profile=true (build-profile/) times its phases by the
@@ -238,14 +249,19 @@ def split(solve: str, outdir: Path, stages: int) -> int:
             pr = subprocess.run([prof] + args + ["-q", "-o", str(Path(tmp) / "p.jdtp")],
                                 check=True, capture_output=True, text=True, env=env)
             wall = time.perf_counter() - t0
-            kv = {}
-            for line in pr.stderr.splitlines():
-                f = line.split()
-                if len(f) == 3 and f[0] == "jdt-profile":
-                    kv[f[1]] = float(f[2])
+            kv = parse_profile(pr.stderr)
             if not kv.get("vectors"):
                 raise SystemExit("bench --split: the profile build reported no vector of the "
                                  "row kernel (no AVX-512 kernel on this CPU?)")
+            if kv.get("lanes_runs"):
+                # the first cut's reach, in a run of its own: its counting
+                # would shift the phases' ticks
+                pr = subprocess.run([prof] + args + ["-q", "-o", str(Path(tmp) / "p.jdtp")],
+                                    check=True, capture_output=True, text=True,
+                                    env={**env, "JDT_PROFILE_REACH": "1"})
+                rk = parse_profile(pr.stderr)
+                for k in ("reach_b0", "reach_best", "reach_lanes"):
+                    kv[k] = rk.get(k, 0.0)
             rows.append({"interp": interp, "kernel": kernel, "plain_wall_s": plain["wall_s"],
                          "profile_wall_s": wall, "counters": kv})
             print(json.dumps(rows[-1]), file=sys.stderr)
@@ -278,6 +294,11 @@ def split(solve: str, outdir: Path, stages: int) -> int:
     row("walk steps a vector (the most of its lanes)", per("steps", "vectors_runs", "{:.2f}"))
     row("bilinear: runs a lane the tight bound tests", per("runs_tested", "lanes_runs", "{:.2f}"))
     row("bilinear: runs a lane it keeps", per("runs_kept", "lanes_runs", "{:.2f}"))
+    row("the first cut's half-width from b0 (controls, at most all of them; "
+        "JDT_PROFILE_REACH=1)",
+        lambda c: f"{c['reach_b0'] / 1000 / c['reach_lanes']:.1f}" if c.get("reach_lanes") else "-")
+    row("the same from the better of the walk's exact costs",
+        lambda c: f"{c['reach_best'] / 1000 / c['reach_lanes']:.1f}" if c.get("reach_lanes") else "-")
     row("lanes whose one survivor is already costed", per("lanes_one", "lanes", "{:.1%}"))
     row("vectors that scan", per("vectors_scanned", "vectors", "{:.1%}"))
     row("controls a scanned lane", per("controls_scanned", "lanes_scanned", "{:.2f}"))
