@@ -780,6 +780,14 @@ TGT INL __m512d runs_node_q(const kern_grid *K, const scan *s, __mmask8 m,
     return _mm512_mask_i64gather_pd(s->inf, m, k, K->C, 8);
 }
 
+/* A cost b widened by the margins of the run search's tests: rel |b| and
+ * tM (the rounding of P's terms); every cost that rounds to within them
+ * of b is at most this */
+TGT INL __m512d cost_thr(__m512d b, __m512d rel, __m512d tM)
+{
+    return _mm512_add_pd(_mm512_add_pd(b, _mm512_mul_pd(rel, _mm512_abs_pd(b))), tM);
+}
+
 /* x (2 - a x): a Newton step towards 1/a from x */
 TGT INL __m512d rnewton(__m512d a, __m512d x)
 {
@@ -972,8 +980,7 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
             const __mmask8 lt = _mm512_mask_cmp_pd_mask(pm, c2, *best, _CMP_LT_OQ);
             *best = _mm512_mask_mov_pd(*best, lt, c2);
             *cst = _mm512_mask_mov_pd(*cst, lt, xb);
-            *thr = _mm512_mask_mov_pd(
-                *thr, lt, _mm512_add_pd(_mm512_add_pd(*best, _mm512_mul_pd(rel, _mm512_abs_pd(*best))), tM));
+            *thr = _mm512_mask_mov_pd(*thr, lt, cost_thr(*best, rel, tM));
         }
     }
     th = *thr;
@@ -1125,7 +1132,7 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     __m512d wlo = lod, whi = hid;
     {
         const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
-        const __m512d t0 = _mm512_add_pd(_mm512_add_pd(b0, _mm512_mul_pd(rel, _mm512_abs_pd(b0))), tM);
+        const __m512d t0 = cost_thr(b0, rel, tM);
         __m512d del;
         const __m512d rho = reach(s, rr, t0, vmin, dv, uv, eps, &del);
         /* a finite cut, from a finite cost */
@@ -1289,7 +1296,7 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
             cst = _mm512_mask_mov_pd(cst, lt, cx);
         }
         const __mmask8 good = _mm512_mask_cmp_pd_mask(have, best, inf, _CMP_LT_OQ);
-        __m512d thr = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
+        __m512d thr = cost_thr(best, rel, tM);
         /* no bound is finite: every control reads +inf */
         const __mmask8 dead = (__mmask8)(done & _mm512_cmp_pd_mask(Lmin, inf, _CMP_EQ_OQ));
         __m512d lo2, hi2;
@@ -1356,13 +1363,13 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
     }
 #ifdef JDT_KERN_PROFILE
     if (kp_reach) {
-        /* (JDT_PROFILE_REACH=1) the first cut's half-width (capped at the controls)
-         * from b0 and from the better cost *ub, in 1/1000 controls, over
-         * the lanes with both finite */
+        /* (JDT_PROFILE_REACH=1) the first cut's half-width, capped at
+         * the controls, from b0 and from the better cost *ub, in 1/1000
+         * controls, over the lanes with both finite */
         const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
         const __m512d cap = _mm512_set1_pd((double)K->nu), best = *ub;
-        const __m512d ta = _mm512_add_pd(_mm512_add_pd(b0, _mm512_mul_pd(rel, _mm512_abs_pd(b0))), tM);
-        const __m512d tb = _mm512_add_pd(_mm512_add_pd(best, _mm512_mul_pd(rel, _mm512_abs_pd(best))), tM);
+        const __m512d ta = cost_thr(b0, rel, tM);
+        const __m512d tb = cost_thr(best, rel, tM);
         __m512d da, db;
         const __m512d ra = _mm512_min_pd(reach(s, rr, ta, vmin, dv, uv, eps, &da), cap);
         const __m512d rb = _mm512_min_pd(reach(s, rr, tb, vmin, dv, uv, eps, &db), cap);
