@@ -74,6 +74,9 @@ typedef struct dp_ctx {
     double vmin;                    /* minimum of V_{k+1} */
     int cells;                      /* the run search, bilinear: kg.C */
     double *cmin;                   /* kg.C, the cell minima */
+    int rm_on;                      /* the row minima (kg.RM) */
+    double *rowmin, *rm;            /* the stage's row minima (written by
+                                       the stage loop) and kg.RM */
     int32_t nbth, nbw;
     kern_grid kg;                   /* the grid for kernel.c */
     const double *wnode;            /* dtheta3 node values */
@@ -665,6 +668,8 @@ static void build_vmin(dp_ctx *c, const double *V, int threads)
     for (i = 0; i < c->nth; i++) {
         const double r = kern_min(&c->kg, V + (size_t)i * (size_t)c->nw, c->nw);
         m = r < m ? r : m;
+        if (c->rm_on)
+            c->rowmin[i] = r;
     }
     c->kg.Vmin = m;
 }
@@ -681,6 +686,12 @@ static void build_bounds(dp_ctx *c, const double *V, int threads,
             c->kg.Vmin = *vmin;
         else
             build_vmin(c, V, threads);
+        /* the row minima's windows for the run search's first cut; the
+         * stage loop leaves the row minima (resume: build_vmin) */
+        if (c->rm_on) {
+            kern_rm_build(c->rowmin, c->nth, c->rm);
+            c->kg.RM = c->rm;
+        }
     }
     if (c->rows) {
         if (c->band)
@@ -712,7 +723,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
-    size_t nodes, vbytes, bbytes, wbytes, cbytes, bper, mbytes = 0;
+    size_t nodes, vbytes, bbytes, wbytes, cbytes, rbytes, bper, mbytes = 0;
     unsigned char *batch = NULL;
     void *map = NULL;
     double last_ck;
@@ -828,6 +839,19 @@ int jdt_solve(const jdt_problem *p, const char *path,
     bbytes = c.bound ? (size_t)c.nbth * (size_t)c.nbw * sizeof *c.bmin : 0;
     wbytes = c.prune ? nodes * sizeof *c.win : c.band ? 2 * nodes * sizeof *c.win : 0;
     cbytes = c.cells ? nodes * sizeof *c.cmin : 0;
+    /* the run search alone: the row minima and their windows (kg.RM) for
+     * its first cut, by default in nearest mode (in bilinear mode they
+     * cost more than they save: README "Speed"); JDT_RUNS_RM=0/1 leaves
+     * them out or takes them (the first cut then takes V_{k+1}'s
+     * minimum; the bytes do not depend on it) */
+    {
+        const char *e = getenv("JDT_RUNS_RM");
+        const int want = e && strcmp(e, "1") == 0   ? 1
+                         : e && strcmp(e, "0") == 0 ? 0
+                                                    : p->interp == JDT_INTERP_NEAREST;
+        c.rm_on = c.kg.vlow && want;
+    }
+    rbytes = c.rm_on ? (size_t)(KERN_RM_TOP + 2) * (size_t)c.nth * sizeof(double) : 0;
     {
         /* the tables and the two slabs go to the scratch mapping once
          * they reach PF_SCRATCH_MIN together, so that anonymous memory
@@ -841,7 +865,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             if (*end == '\0')
                 lim = (size_t)v;
         }
-        vmap = vbytes + bbytes + wbytes + cbytes + 4 * nodes >= lim;
+        vmap = vbytes + bbytes + wbytes + cbytes + rbytes + 4 * nodes >= lim;
     }
     if (!vmap) {
         Vnext = malloc(nodes * sizeof *Vnext);
@@ -854,6 +878,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.win = malloc(wbytes);
     if (!vmap && c.cells)
         c.cmin = malloc(cbytes);
+    if (!vmap && rbytes)
+        c.rowmin = malloc(rbytes);
     if (c.band)
         c.bandtmp = malloc((size_t)threads * (size_t)(c.nw + KERN_BAND_COLS) * sizeof *c.bandtmp);
     tau = malloc((size_t)c.nu * sizeof *tau);
@@ -874,7 +900,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
     if (c.prune || c.rows)
         batch = malloc((size_t)threads * bper);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
-                   ((c.prune || c.band) && !c.win) || (c.cells && !c.cmin))) ||
+                   ((c.prune || c.band) && !c.win) || (c.cells && !c.cmin) ||
+                   (rbytes && !c.rowmin))) ||
         !feas ||
         !tau || !wnode || (c.band && !c.bandtmp) ||
         !sc || !scratch || ((c.prune || c.rows) && !batch)) {
@@ -947,6 +974,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.kg.W = NULL;
         c.kg.B = c.kg.Bn = NULL;
         c.kg.C = NULL;
+        c.kg.RM = NULL;
         c.kg.Vmin = INFINITY;
     }
     if ((rc = pf_create(path, p, &w, err)))
@@ -956,7 +984,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
          * stage slab live in file-backed pages, so anonymous memory stays
          * small whatever the grid */
         const size_t sbytes = (nodes * 4u + 63u) / 64u * 64u; /* 2 slabs */
-        mbytes = vbytes + sbytes + bbytes + wbytes + cbytes;
+        mbytes = vbytes + sbytes + bbytes + wbytes + cbytes + rbytes;
         map = pf_scratch_map(w, mbytes, err, &rc);
         if (!map)
             goto out;
@@ -971,7 +999,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
         if (c.cells)
             c.cmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes +
                                         bbytes + wbytes);
+        if (rbytes)
+            c.rowmin = (double *)(void *)((unsigned char *)map + vbytes + sbytes +
+                                          bbytes + wbytes + cbytes);
     }
+    c.rm = c.rowmin ? c.rowmin + c.nth : NULL;
 
     /* stage N-1 feasibility per theta node: the terminal set of stage N-2 */
     {
@@ -1033,9 +1065,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
 #endif
                 nfeas += dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
                 if (c.kg.vlow) {
-                    /* the stage's minimum, from the row while it is hot */
+                    /* the stage's minimum, and the row's (kg.RM), from
+                     * the row while it is hot */
                     const double r = kern_min(&c.kg, Vcur + off, c.nw);
                     vmin = r < vmin ? r : vmin;
+                    if (c.rm_on)
+                        c.rowmin[i] = r;
                 }
             }
         }
@@ -1122,6 +1157,7 @@ out:
         free(c.bmin);
         free(c.win);
         free(c.cmin);
+        free(c.rowmin);
     }
     free(feas);
     free(tau);

@@ -176,7 +176,15 @@ typedef struct kern_grid {
      * C[i nw + j] = min V over nodes [i, i+1] x [j, j+1], i <= nth - 2,
      * j <= nw - 2 (kern_window with 2). */
     const double *C;
+    /* Row minima of V_{k+1} for the run search's first cut, or NULL:
+     * RM[l nth + i] = min V over rows [i, i + 2^l) (every column), for
+     * l <= KERN_RM_TOP and i + 2^l <= nth (kern_rm_build) */
+    const double *RM;
 } kern_grid;
+
+/* The row minima's top level: windows of up to 2^(KERN_RM_TOP + 1) - 1
+ * rows take two reads of RM, wider ones the stage's minimum */
+#define KERN_RM_TOP 5
 
 /* The bands of kern_grid.B: the rows that the successors of a side of a
  * node's controls read lie in one band if they span at most brows rows,
@@ -268,6 +276,9 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
 /* The least of v[0..n-1], +inf if none is less (a stage's minimum), by
  * K->isa's kernel. */
 double kern_min(const kern_grid *K, const double *v, int32_t n);
+/* kern_grid.RM from the row minima rm[0..nth) (level 0, copied) into
+ * out ((KERN_RM_TOP + 1) nth doubles). */
+void kern_rm_build(const double *rm, int32_t nth, double *out);
 
 /* The last stage's controls of a row's n nodes: arg[j] is the first u of
  * least P(alpha(tau3)) over tau3 = tmin + u hu, u = 0..nu-1 (nu <=

@@ -293,6 +293,22 @@ double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
     return r;
 }
 
+void kern_rm_build(const double *restrict rm, int32_t nth, double *restrict out)
+{
+    int32_t l, i;
+    for (i = 0; i < nth; i++)
+        out[i] = rm[i];
+    for (l = 1; l <= KERN_RM_TOP; l++) {
+        const double *prev = out + (size_t)(l - 1) * (size_t)nth;
+        double *cur = out + (size_t)l * (size_t)nth;
+        const int32_t h = (int32_t)1 << (l - 1);
+        for (i = 0; i + 2 * h <= nth; i++)
+            cur[i] = prev[i] < prev[i + h] ? prev[i] : prev[i + h];
+        for (; i < nth; i++)
+            cur[i] = INFINITY; /* never read: no window of 2^l rows there */
+    }
+}
+
 /* A lane a node, the controls in increasing order with a strict <: the
  * first u of least P per node, as the reference loop finds it; the
  * loop over the row's nodes vectorises. */

@@ -199,6 +199,7 @@ typedef struct scan {
     __m512d ihth, ihw, inf, half, one, zero, iota;
     __m256i nw, ilim, jlim; /* nearest: n - 1; bilinear: n - 2 */
     __m512d nwd, ilimd, jlimd; /* the same as doubles */
+    __m512d ilimd1; /* nth, as a double */
     __m512i nwq;
     /* kern_rows: the row's reciprocals for its bounds, and tau3 = tau0 +
      * u hu (the bits of K->tau) */
@@ -384,6 +385,7 @@ TGT INL void scan_grid(const kern_grid *K, const double *V, scan *s)
     s->ilimd = _mm512_set1_pd((double)(K->nth - (nearest ? 1 : 2)));
     s->jlimd = _mm512_set1_pd((double)(K->nw - (nearest ? 1 : 2)));
     s->nwq = _mm512_set1_epi64(K->nw);
+    s->ilimd1 = _mm512_set1_pd((double)K->nth);
     s->tau = K->tau;
     s->V = V;
 }
@@ -724,6 +726,11 @@ typedef struct runs_row {
     double dc, idc; /* dt P's curvature over controls, and 1/dc */
     int32_t cap; /* runs a lane can have over [lo - 1, hi + 1] */
     int ok;
+    /* runs_row_low: whether K->RM serves the row, the flat index of its
+     * level, the level's rows less one, and the margin in rows */
+    int rm_base_ok;
+    int32_t rm_base, rm_span;
+    double rm_dr;
 } runs_row;
 
 static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
@@ -747,6 +754,24 @@ static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
         const double a1c = K->hu * R->inv_a1;
         r->dc = (K->dt * R->q2) * (a1c * a1c);
         r->idc = 1.0 / r->dc;
+    }
+    r->rm_base_ok = 0;
+    if (r->ok && K->RM) {
+        /* the most rows a lane's controls can cross (runs_row_low): its
+         * span over nu - 1 controls, the margins and the rounding down
+         * of both ends; the level of RM whose two windows cover them */
+        const int nearest = K->interp == JDT_INTERP_NEAREST;
+        double span;
+        int l = 0;
+        r->rm_dr = 1e-10 * (r->mt + (double)K->nth + fabs(r->bt) * (double)(K->nu + 1)) + 1e-9;
+        span = fabs(r->bt) * (double)(K->nu - 1) + 2.0 * r->rm_dr + (nearest ? 2.0 : 5.0);
+        while (l < KERN_RM_TOP && (double)(2 << l) <= span)
+            l++;
+        if ((double)(2 << l) > span && (1 << l) <= K->nth) {
+            r->rm_base_ok = 1;
+            r->rm_base = l * K->nth;
+            r->rm_span = (1 << l) - 1;
+        }
     }
 }
 
@@ -1031,6 +1056,61 @@ TGT INL __m512d reach(const scan *s, const runs_row *rr, __m512d t, __m512d v, _
     return rho;
 }
 
+/* A lower bound of V_{k+1} over every node that the lanes in ok read at
+ * controls [lod, hid]: the least V of the theta3 rows their positions
+ * At + Bt x cross there, from two reads of K->RM at the row's level
+ * (runs_setup); else V_{k+1}'s minimum (K->vlow or the band tables),
+ * else -inf.  The rows: those the positions round to (nearest) within dr
+ * of a half-integer (dr far above the positions' rounding, as eps), or
+ * the cells' two (bilinear; one row of margin each side, for the clamp
+ * to n - 2).  Rows off the grid read +inf. */
+TGT INL __m512d runs_row_low(const kern_grid *K, const scan *s, const runs_row *rr,
+                             __mmask8 ok, __m512d At, __m512d Bt, __m512d lod, __m512d hid,
+                             int nearest)
+{
+    const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
+    const __m512d pa = _mm512_add_pd(At, _mm512_mul_pd(Bt, lod));
+    const __m512d pb = _mm512_add_pd(At, _mm512_mul_pd(Bt, hid));
+    const __m512d dr = _mm512_set1_pd(rr->rm_dr);
+    __m512d lo = rr->sg > 0.0 ? pa : pb, hi = rr->sg > 0.0 ? pb : pa, vr;
+    __m256i r0, r1, ia, ib;
+    __mmask8 m;
+    if (!rr->rm_base_ok)
+        return vmin;
+    if (nearest) {
+        lo = _mm512_add_pd(_mm512_sub_pd(lo, dr), s->half);
+        hi = _mm512_add_pd(_mm512_add_pd(hi, dr), s->half);
+    } else {
+        lo = _mm512_sub_pd(_mm512_sub_pd(lo, dr), s->one);
+        hi = _mm512_add_pd(_mm512_add_pd(hi, dr), _mm512_set1_pd(2.0));
+    }
+    /* clamped into [-1, nth], so that the conversion is exact */
+    lo = _mm512_min_pd(_mm512_max_pd(rfloor(lo), _mm512_set1_pd(-1.0)), s->ilimd1);
+    hi = _mm512_min_pd(_mm512_max_pd(rfloor(hi), _mm512_set1_pd(-1.0)), s->ilimd1);
+    r0 = _mm256_max_epi32(_mm512_cvttpd_epi32(lo), _mm256_setzero_si256());
+    r1 = _mm256_min_epi32(_mm512_cvttpd_epi32(hi), _mm256_set1_epi32(K->nth - 1));
+    /* lanes with a row on the grid (NaN positions fail) */
+    m = (__mmask8)(ok & _mm512_cmp_pd_mask(lo, hi, _CMP_LE_OQ));
+    m &= (__mmask8)_mm512_mask_cmp_epi32_mask((__mmask16)m, _mm512_castsi256_si512(r0),
+                                               _mm512_castsi256_si512(r1), _MM_CMPINT_LE);
+    {
+        /* windows [r0, r0 + span] and [r1 - span, r1], each moved into
+         * the rows (r1 - r0 <= 2 span + 1 by the level's choice) */
+        const __m256i last = _mm256_set1_epi32(K->nth - 1 - rr->rm_span),
+                      base = _mm256_set1_epi32(rr->rm_base);
+        ia = _mm256_add_epi32(_mm256_min_epi32(r0, last), base);
+        ib = _mm256_add_epi32(
+            _mm256_min_epi32(_mm256_max_epi32(_mm256_sub_epi32(r1, _mm256_set1_epi32(rr->rm_span)), r0),
+                             last),
+            base);
+    }
+    vr = _mm512_min_pd(_mm512_mask_i32gather_pd(s->inf, m, ia, K->RM, 8),
+                       _mm512_mask_i32gather_pd(s->inf, m, ib, K->RM, 8));
+    /* lanes not ok keep vmin; ok lanes with no row on the grid, +inf */
+    vr = _mm512_mask_mov_pd(vmin, ok, vr);
+    return _mm512_max_pd(vr, vmin);
+}
+
 /* A lane group's state from runs_prep to runs_walk: the positions'
  * offsets, eps, the controls surely in the box, P's vertex, the costs'
  * rounding, the lanes the search takes, the first cost b0 and its
@@ -1131,7 +1211,7 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
     const __m512d b0 = cost_of(s, tau_of(s, c0), h0m, nearest, 0);
     __m512d wlo = lod, whi = hid;
     {
-        const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
+        const __m512d vmin = runs_row_low(K, s, rr, ok, At, Bt, lod, hid, nearest);
         const __m512d t0 = cost_thr(b0, rel, tM);
         __m512d del;
         const __m512d rho = reach(s, rr, t0, vmin, dv, uv, eps, &del);

@@ -445,15 +445,18 @@ END_TEST
  * 2 a lane a node without any bound, 3 the node-by-node AVX-512 kernel
  * (chunks) with its default pruning, 4 the same with its pruning the other
  * way round for this lookup, 5 the band bound alone, 6 the run search
- * alone, 7 the run search over the band bound's survivors. */
-#define NKERNELS 8
+ * alone, 7 the run search over the band bound's survivors, 8 the run
+ * search alone with the row minima in its first cut switched (off in
+ * nearest mode, where they are the default, on in bilinear mode). */
+#define NKERNELS 9
 static const char *const kernel_names[NKERNELS] = {
     "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched",
-    "lanes, band bound", "lanes, run search", "lanes, both"};
+    "lanes, band bound", "lanes, run search", "lanes, both", "lanes, run search, row minima switched"};
 static void set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
     unsetenv("JDT_PRUNE");
+    unsetenv("JDT_RUNS_RM");
     if (kern == 1)
         setenv("JDT_KERNEL", "portable", 1);
     if (kern == 2)
@@ -468,6 +471,10 @@ static void set_kernel(int kern, int interp)
         setenv("JDT_KERNEL", "runs", 1);
     if (kern == 7)
         setenv("JDT_KERNEL", "both", 1);
+    if (kern == 8) {
+        setenv("JDT_KERNEL", "runs", 1);
+        setenv("JDT_RUNS_RM", interp == JDT_INTERP_NEAREST ? "0" : "1", 1);
+    }
 }
 
 static void fast_vs_reference(int interp, int n)

@@ -342,6 +342,26 @@ static void band_min(const double *V, int32_t nth, int32_t nw, int rows,
         }
 }
 
+/* kern_grid.RM by its definition: level l, row i holds the least V over
+ * rows [i, i + 2^l) and every column; rows with no window of 2^l rows
+ * hold a high poison (1e300), so that a read of one is caught. */
+static void row_min_levels(const double *V, int32_t nth, int32_t nw, double *RM)
+{
+    int l;
+    int32_t i, a, j;
+    for (l = 0; l <= KERN_RM_TOP; l++)
+        for (i = 0; i < nth; i++) {
+            double m = 1e300;
+            if (i + (1 << l) <= nth) {
+                m = INFINITY;
+                for (a = i; a < i + (1 << l); a++)
+                    for (j = 0; j < nw; j++)
+                        m = V[a * nw + j] < m ? V[a * nw + j] : m;
+            }
+            RM[l * nth + i] = m;
+        }
+}
+
 /* x moved by up to 3 ulps either way. */
 static double ulps(double x)
 {
@@ -426,11 +446,12 @@ static void rows_rounds(int nround, int edges)
 {
     enum { NTH = 9, NW = 33, NU = 81, NMAX = 19 };
     /* Bn after B in one table, as dp.c lays them out */
-    static double V[NTH * NW], BB[2 * NTH * NW], CC[NTH * NW], tau[NU], out[NU];
+    static double V[NTH * NW], BB[2 * NTH * NW], CC[NTH * NW], RM[(KERN_RM_TOP + 1) * NTH],
+        tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
-              edge = 0;
+              inbox_m = 0, surv_m = 0, edge = 0;
     for (round = 0; round < nround; round++) {
         const int exact = edges == 1 || (edges == 0 && round % 2 == 0);
         kern_grid K;
@@ -513,6 +534,7 @@ static void rows_rounds(int nround, int edges)
          * dp.c leaves the last row and column unwritten: +inf there, so
          * that a read of them is caught */
         band_min(V, NTH, NW, 2, 2, CC);
+        row_min_levels(V, NTH, NW, RM);
         for (u = 0; u < NTH * NW; u++)
             if (u / NW == NTH - 1 || u % NW == NW - 1)
                 CC[u] = INFINITY;
@@ -604,14 +626,16 @@ static void rows_rounds(int nround, int edges)
             /* band 0: no bound; 1: the band bound; 2: the run search over
              * the band bound's survivors (the band bound alone in rows it
              * does not take); 3: the run search alone (V's minimum bounds
-             * the rows it does not take) */
-            for (band = 0; band < 4; band++) {
+             * the rows it does not take); 4: the same with the row minima
+             * (RM) in its first cut */
+            for (band = 0; band < 5; band++) {
                 K.B = band == 1 || band == 2 ? B : NULL;
                 K.Bn = K.B ? Bn : NULL;
                 K.runs = band >= 2;
                 /* the run search alone: the rows it does not take are
                  * bounded by V's minimum (dp.c's kern_grid.vlow) */
-                K.vlow = band == 3;
+                K.vlow = band >= 3;
+                K.RM = band == 4 ? RM : NULL;
                 K.C = band >= 2 && K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
                 for (t = 0; t < n; t++) {
                     best[t] = -7.0;
@@ -666,9 +690,12 @@ static void rows_rounds(int nround, int edges)
                         } else if (band == 2) {
                             inbox_r += hi[t] - lo[t] + 1;
                             surv_r += h2 >= l2 ? h2 - l2 + 1 : 0;
-                        } else {
+                        } else if (band == 3) {
                             inbox_a += hi[t] - lo[t] + 1;
                             surv_a += h2 >= l2 ? h2 - l2 + 1 : 0;
+                        } else {
+                            inbox_m += hi[t] - lo[t] + 1;
+                            surv_m += h2 >= l2 ? h2 - l2 + 1 : 0;
                         }
                         /* every finite cost <= U (the minimum's among
                          * them) survives */
@@ -720,10 +747,15 @@ static void rows_rounds(int nround, int edges)
     if (kern_isa() == KERN_ISA_AVX512) {
         fprintf(stderr, "kernel: the run search takes %d of %d rows; %.1f%% of the "
                         "intervals' controls survive it over the band bound, "
-                        "%.1f%% alone\n",
+                        "%.1f%% alone, %.1f%% with the row minima\n",
                 runs_rows, near_rows,
                 inbox_r ? 100.0 * (double)surv_r / (double)inbox_r : 0.0,
-                inbox_a ? 100.0 * (double)surv_a / (double)inbox_a : 0.0);
+                inbox_a ? 100.0 * (double)surv_a / (double)inbox_a : 0.0,
+                inbox_m ? 100.0 * (double)surv_m / (double)inbox_m : 0.0);
+        /* the row minima's cut is no wider than V's minimum's */
+        if (!(surv_m <= surv_a && inbox_m == inbox_a))
+            ck_abort_msg("run search with the row minima: %lld of %lld controls survive, "
+                         "without %lld of %lld", surv_m, inbox_m, surv_a, inbox_a);
         ck_assert_int_gt(runs_rows, near_rows / 4);
         /* it prunes more than the band bound, over it and alone */
         if (!(surv_r * inbox_w < surv_w * inbox_r))
@@ -871,6 +903,135 @@ START_TEST(runs_corner_nodes)
 }
 END_TEST
 
+/* The run search's first cut by the row minima (kern_grid.RM): rows of
+ * nodes whose successors cross the top rows of the grid (or leave it),
+ * with V's least values far away in the bottom rows, so that the rows'
+ * minima cut far more than V's minimum; V there is high but for sparse
+ * low nodes (binary-exact, so that ties are common).  A window of rows
+ * read past the grid's last row, or a row of margin short, drops a low
+ * node. */
+START_TEST(runs_row_minima)
+{
+    enum { NTH = 40, NW = 33, NU = 81, NMAX = 19 };
+    static double V[NTH * NW], CC[NTH * NW], RM[(KERN_RM_TOP + 1) * NTH], tau[NU], out[NU];
+    int trial, checked = 0, top = 0;
+    long long surv = 0, surv0 = 0;
+    if (kern_isa() != KERN_ISA_AVX512) {
+        fprintf(stderr, "kernel: no AVX-512 kernel here: the row minima test not run\n");
+        return;
+    }
+    for (trial = 0; trial < rounds(3000); trial++) {
+        kern_grid K;
+        kern_rows R;
+        double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[3 * (NMAX + 7)];
+        int32_t lo[NMAX], hi[NMAX], arg[NMAX], n, t, u, pass;
+        memset(&K, 0, sizeof K);
+        K.interp = trial % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        set_box(&K, -8.0, -8.0 + 0.5 * (NTH - 1), 2.0, -16.0, 16.0, 1.0);
+        K.nth = NTH;
+        K.nw = NW;
+        K.nu = NU;
+        K.dt = 0.5;
+        K.half_dt2 = 0.125;
+        K.idt = 2.0;
+        K.ihalf_dt2 = 8.0;
+        for (u = 0; u < NU; u++)
+            tau[u] = -10.0 + (double)u * 0.25;
+        K.tau = tau;
+        K.ihu = 4.0;
+        K.hu = 0.25;
+        K.isa = KERN_ISA_AVX512;
+        K.runs = 1;
+        K.vlow = 1;
+        for (u = 0; u < NTH * NW; u++)
+            V[u] = u / NW < 4 ? -100.0
+                   : urand(0, 1) < 0.08 ? (double)(int)urand(0, 3)
+                                        : 8.0 + (double)(int)urand(0, 3);
+        K.Vmin = -100.0;
+        band_min(V, NTH, NW, 2, 2, CC);
+        for (u = 0; u < NTH * NW; u++)
+            if (u / NW == NTH - 1 || u % NW == NW - 1)
+                CC[u] = INFINITY;
+        K.C = K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
+        row_min_levels(V, NTH, NW, RM);
+        n = 1 + (int32_t)urand(0, NMAX);
+        /* the top rows: theta3 within 4 of the box's top */
+        R.th = K.thmax - 0.25 * (double)(int)urand(0, 17);
+        R.inv_a1 = urand(0, 1) < 0.5 ? 1.0 : -1.0;
+        R.q2 = urand(0, 1) < 0.5 ? 1.0 / 64.0 : 1.0 / 16.0;
+        R.inv_A1 = 1.0 / (K.hu * R.inv_a1);
+        for (t = 0; t < n; t++) {
+            w[t] = (double)(int)urand(-4, 5);
+            a0[t] = -10.0 + 0.25 * (double)(int)urand(0, NU);
+            q0[t] = (double)(int)urand(0, 3);
+            q1[t] = 0.0;
+            lo[t] = NU;
+            hi[t] = -1;
+            for (u = 0; u < NU; u++) {
+                const double alpha = (tau[u] - a0[t]) * R.inv_a1;
+                const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
+                const double ww = w[t] + alpha * K.dt;
+                if (th >= K.thmin && th <= K.thmax && ww >= K.wmin && ww <= K.wmax) {
+                    lo[t] = u < lo[t] ? u : lo[t];
+                    hi[t] = u > hi[t] ? u : hi[t];
+                }
+            }
+            if (lo[t] > hi[t]) {
+                lo[t] = 0;
+                hi[t] = 0;
+            }
+        }
+        R.w = w;
+        R.a0 = a0;
+        R.q0 = q0;
+        R.q1 = q1;
+        R.lo = lo;
+        R.hi = hi;
+        R.kind = NULL;
+        R.n = n;
+        R.work = work;
+        /* pass 0: V's minimum alone; pass 1: the row minima */
+        for (pass = 0; pass < 2; pass++) {
+            K.RM = pass ? RM : NULL;
+            kern_rows_scan(&K, V, &R, best, arg, out);
+            for (t = 0; t < n; t++) {
+                kern_node nd;
+                double bb;
+                int32_t b;
+                const double l2 = work[t], h2 = work[((n + 7) & ~7) + t];
+                nd.th = R.th;
+                nd.w = w[t];
+                nd.a0 = a0[t];
+                nd.inv_a1 = R.inv_a1;
+                nd.q[0] = q0[t];
+                nd.q[1] = q1[t];
+                nd.q[2] = R.q2;
+                b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
+                if (!(arg[t] == b && memcmp(&best[t], &bb, sizeof bb) == 0))
+                    ck_abort_msg("trial %d pass %d node %d of %d (%s): index %d cost %.17g, "
+                                 "rule %d %.17g",
+                                 trial, pass, t, n, trial % 2 ? "bilinear" : "nearest",
+                                 arg[t], best[t], b, bb);
+                checked++;
+                if (pass)
+                    surv += h2 >= l2 ? (long long)(h2 - l2 + 1) : 0;
+                else
+                    surv0 += h2 >= l2 ? (long long)(h2 - l2 + 1) : 0;
+                if (pass && b >= 0) {
+                    const double alpha = (tau[b] - a0[t]) * R.inv_a1;
+                    const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
+                    top += (th - K.thmin) * K.ihth > NTH - 4.0;
+                }
+            }
+        }
+    }
+    fprintf(stderr, "kernel: row minima: %d nodes checked, %d minima in the last four rows; "
+                    "%lld controls survive, %lld with V's minimum alone\n",
+            checked, top, surv, surv0);
+    ck_assert_int_gt(top, checked / 20);
+}
+END_TEST
+
 /* dp.c's band tables (kern_band, row by row) equal the definition. */
 START_TEST(band_rows_match_definition)
 {
@@ -900,6 +1061,36 @@ START_TEST(band_rows_match_definition)
                                  round, nth, nw, rows, i, j, rown[j], Bn[i * nw + j]);
             }
         }
+    }
+}
+END_TEST
+
+/* dp.c's row minima's levels (kern_rm_build, from the rows' minima)
+ * equal the definition wherever a window of 2^l rows fits. */
+START_TEST(row_minima_match_definition)
+{
+    enum { MAXN = 80, MAXW = 7 };
+    static double V[MAXN * MAXW], RM[(KERN_RM_TOP + 1) * MAXN], out[(KERN_RM_TOP + 1) * MAXN],
+        rm[MAXN];
+    int round, l;
+    for (round = 0; round < rounds(2000); round++) {
+        const int32_t nth = 1 + (int32_t)urand(0, MAXN - 1);
+        const int32_t nw = 1 + (int32_t)urand(0, MAXW - 1);
+        int32_t i, j;
+        for (i = 0; i < nth * nw; i++)
+            V[i] = urand(0, 1) < 0.2 ? INFINITY : urand(-5, 5);
+        for (i = 0; i < nth; i++) {
+            rm[i] = INFINITY;
+            for (j = 0; j < nw; j++)
+                rm[i] = V[i * nw + j] < rm[i] ? V[i * nw + j] : rm[i];
+        }
+        row_min_levels(V, nth, nw, RM);
+        kern_rm_build(rm, nth, out);
+        for (l = 0; l <= KERN_RM_TOP; l++)
+            for (i = 0; i + (1 << l) <= nth; i++)
+                if (memcmp(&out[l * nth + i], &RM[l * nth + i], sizeof out[0]) != 0)
+                    ck_abort_msg("round %d (%d rows) level %d row %d: %.17g, definition %.17g",
+                                 round, nth, l, i, out[l * nth + i], RM[l * nth + i]);
     }
 }
 END_TEST
@@ -1084,7 +1275,9 @@ int main(void)
     tcase_add_test(tc, runs_at_rounding_edges);
     tcase_add_test(tc, runs_tight_saddles);
     tcase_add_test(tc, runs_corner_nodes);
+    tcase_add_test(tc, runs_row_minima);
     tcase_add_test(tc, band_rows_match_definition);
+    tcase_add_test(tc, row_minima_match_definition);
     tcase_add_test(tc, intervals_hold_every_inbox_control);
     tcase_add_test(tc, last_row_first_of_ties);
     tcase_add_test(tc, crc32c_same_everywhere);
