@@ -204,6 +204,9 @@ typedef struct scan {
     /* kern_rows: the row's reciprocals for its bounds, and tau3 = tau0 +
      * u hu (the bits of K->tau) */
     __m512d idt, iq2, a1, tau0, hu;
+    /* rows_load's own intervals (R->lo NULL): 1 / (dt^2 / 2), the row's
+     * controls per alpha, and the last control */
+    __m512d ih2, iA1, top;
     const double *tau, *V;
     int32_t hi;
 } scan;
@@ -1554,6 +1557,71 @@ TGT INL void lanes_loop(const scan *s, __mmask8 live, __m512d l2, __m512d h2,
     merge2(s, amin, aidx, bmin, bidx, vmin, vidx);
 }
 
+/* kern_intervals' interval of the nodes in s (rows_load, R->lo NULL),
+ * with its operations: [lo, hi] holds every in-box control, and lo > hi
+ * where no control reaches the box (kind 0: the scan then finds +inf and
+ * -1, as dp.c writes for it).  A node kern_intervals would call
+ * degenerate (kind 2: its box's alphas or q0 + q1 + q2 not finite) gets
+ * every control instead, scanned with the lanes' (the reference's)
+ * operations, so its result is the reference loop's over every control.
+ * The row itself must be one of kern_intervals' row_ok (dp.c). */
+TGT INL void rows_interval(const scan *s, __m512d th, __m512d *lod, __m512d *hid)
+{
+    const bcast *c = &s->c;
+    const __m512d w = c->w, top = s->top, two = _mm512_set1_pd(2.0),
+                  four = _mm512_set1_pd(4.0);
+    const __m512d wdt = _mm512_mul_pd(w, c->dt);
+    __m512d alo = _mm512_mul_pd(_mm512_sub_pd(c->wmin, w), s->idt);
+    __m512d ahi = _mm512_mul_pd(_mm512_sub_pd(c->wmax, w), s->idt);
+    const __m512d b0 = _mm512_mul_pd(_mm512_sub_pd(_mm512_sub_pd(c->thmin, th), wdt), s->ih2);
+    const __m512d b1 = _mm512_mul_pd(_mm512_sub_pd(_mm512_sub_pd(c->thmax, th), wdt), s->ih2);
+    __m512d m, A0, u0, u1;
+    __mmask8 ok, e, any;
+    /* b0 > alo ? b0 : alo, and b1 < ahi ? b1 : ahi (NaN: alo, ahi) */
+    alo = _mm512_mask_mov_pd(alo, _mm512_cmp_pd_mask(b0, alo, _CMP_GT_OQ), b0);
+    ahi = _mm512_mask_mov_pd(ahi, _mm512_cmp_pd_mask(b1, ahi, _CMP_LT_OQ), b1);
+    ok = _mm512_cmp_pd_mask(_mm512_sub_pd(alo, alo), s->zero, _CMP_EQ_OQ) &
+         _mm512_cmp_pd_mask(_mm512_sub_pd(ahi, ahi), s->zero, _CMP_EQ_OQ);
+    {
+        const __m512d qs = _mm512_add_pd(_mm512_add_pd(c->q0, c->q1), c->q2);
+        ok &= _mm512_cmp_pd_mask(_mm512_sub_pd(qs, qs), s->zero, _CMP_EQ_OQ);
+    }
+    m = _mm512_mul_pd(s->half, _mm512_add_pd(alo, ahi));
+    e = _mm512_cmp_pd_mask(alo, ahi, _CMP_GT_OQ);
+    alo = _mm512_mask_mov_pd(alo, e, m);
+    ahi = _mm512_mask_mov_pd(ahi, e, m);
+    A0 = _mm512_mul_pd(_mm512_sub_pd(s->tau0, c->a0), c->ia1);
+    u0 = _mm512_mul_pd(_mm512_sub_pd(alo, A0), s->iA1);
+    u1 = _mm512_mul_pd(_mm512_sub_pd(ahi, A0), s->iA1);
+    {
+        /* u0 < u1 ? (u0, u1) : (u1, u0) */
+        const __mmask8 lt = _mm512_cmp_pd_mask(u0, u1, _CMP_LT_OQ);
+        m = _mm512_mask_mov_pd(u1, lt, u0);
+        u1 = _mm512_mask_mov_pd(u0, lt, u1);
+        u0 = m;
+    }
+    any = _mm512_cmp_pd_mask(u1, _mm512_sub_pd(s->zero, two), _CMP_GE_OQ) &
+          _mm512_cmp_pd_mask(u0, _mm512_add_pd(top, two), _CMP_LE_OQ);
+    /* clamped into [-4, nu + 3] (NaN to -4), then floor - 2 and ceil + 2 */
+    {
+        const __m512d lo4 = _mm512_sub_pd(s->zero, four), hi4 = _mm512_add_pd(top, four);
+        u0 = _mm512_mask_mov_pd(lo4, _mm512_cmp_pd_mask(u0, lo4, _CMP_GE_OQ), u0);
+        u0 = _mm512_mask_mov_pd(hi4, _mm512_cmp_pd_mask(u0, hi4, _CMP_LE_OQ), u0);
+        u1 = _mm512_mask_mov_pd(lo4, _mm512_cmp_pd_mask(u1, lo4, _CMP_GE_OQ), u1);
+        u1 = _mm512_mask_mov_pd(hi4, _mm512_cmp_pd_mask(u1, hi4, _CMP_LE_OQ), u1);
+    }
+    u0 = _mm512_sub_pd(rfloor(u0), two);
+    u1 = _mm512_add_pd(rceil(u1), two);
+    u0 = _mm512_max_pd(u0, s->zero);
+    u1 = _mm512_min_pd(u1, top);
+    any &= _mm512_cmp_pd_mask(u0, u1, _CMP_LE_OQ);
+    /* kind 0: [0, -1]; kind 2: every control */
+    u0 = _mm512_mask_mov_pd(s->zero, any, u0);
+    u1 = _mm512_mask_mov_pd(_mm512_set1_pd(-1.0), any, u1);
+    *lod = _mm512_mask_mov_pd(s->zero, ok, u0);
+    *hid = _mm512_mask_mov_pd(top, ok, u1);
+}
+
 /* The lanes of nodes t0..t0+7 of R to scan: in the row, and of kind 1. */
 TGT INL __mmask8 rows_valid(const kern_rows *R, int32_t t0)
 {
@@ -1570,15 +1638,19 @@ TGT INL __mmask8 rows_valid(const kern_rows *R, int32_t t0)
 TGT INL void rows_load(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d th,
                        scan *s, __m512d *lod, __m512d *hid)
 {
-    *lod = _mm512_cvtepi32_pd(
-        _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
-    *hid = _mm512_cvtepi32_pd(
-        _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->hi + t0)));
     s->c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
     s->c.thw = _mm512_add_pd(th, _mm512_mul_pd(s->c.w, s->c.dt));
     s->c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
     s->c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
     s->c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
+    if (R->lo) {
+        *lod = _mm512_cvtepi32_pd(
+            _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
+        *hid = _mm512_cvtepi32_pd(
+            _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->hi + t0)));
+    } else {
+        rows_interval(s, th, lod, hid);
+    }
 }
 
 /* The run search's bounds of a row's lane groups into wl, wh, wu (as
@@ -1641,6 +1713,9 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
     s.a1 = _mm512_set1_pd(1.0 / R->inv_a1);
     s.tau0 = _mm512_set1_pd(K->tau[0]);
     s.hu = _mm512_set1_pd(K->hu);
+    s.ih2 = _mm512_set1_pd(K->ihalf_dt2);
+    s.iA1 = _mm512_set1_pd(R->inv_A1);
+    s.top = _mm512_set1_pd((double)(K->nu - 1));
     KP_NOW(kpr0);
     if (K->runs && (K->interp == JDT_INTERP_NEAREST || K->C))
         runs_setup(K, R, &rr);

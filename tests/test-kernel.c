@@ -449,7 +449,8 @@ static void rows_rounds(int nround, int edges)
     static double V[NTH * NW], BB[2 * NTH * NW], CC[NTH * NW], RM[(KERN_RM_TOP + 1) * NTH],
         tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
-    int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0;
+    int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0,
+        own = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
               inbox_m = 0, surv_m = 0, edge = 0;
     for (round = 0; round < nround; round++) {
@@ -642,6 +643,35 @@ static void rows_rounds(int nround, int edges)
                     arg[t] = -7;
                 }
                 kern_rows_scan(&K, V, &R, best, arg, out);
+                if (isa == 1) {
+                    /* the same row with the AVX-512 kernel's own
+                     * intervals (R->lo NULL, every node scanned, as dp.c
+                     * passes it): the same result for every node */
+                    kern_rows R2 = R;
+                    double best2[NMAX], work2[3 * (NMAX + 7)];
+                    int32_t arg2[NMAX];
+                    R2.lo = R2.hi = R2.kind = NULL;
+                    R2.work = work2;
+                    kern_rows_scan(&K, V, &R2, best2, arg2, out);
+                    for (t = 0; t < n; t++) {
+                        kern_node nd;
+                        double bb;
+                        int32_t b;
+                        nd.th = R.th;
+                        nd.w = w[t];
+                        nd.a0 = a0[t];
+                        nd.inv_a1 = R.inv_a1;
+                        nd.q[0] = q0[t];
+                        nd.q[1] = q1[t];
+                        nd.q[2] = R.q2;
+                        b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
+                        if (!(arg2[t] == b && memcmp(&best2[t], &bb, sizeof bb) == 0))
+                            ck_abort_msg("round %d band %d node %d of %d, own intervals: "
+                                         "index %d cost %.17g, rule %d %.17g",
+                                         round, band, t, n, arg2[t], best2[t], b, bb);
+                        own++;
+                    }
+                }
                 if (isa == 1 && band == 2) {
                     /* rows the run search takes */
                     const double bw = K.dt * hu * R.inv_a1 * K.ihw;
@@ -730,6 +760,8 @@ static void rows_rounds(int nround, int edges)
                     "intervals' controls survive the bound\n",
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
+    if (kern_isa() == KERN_ISA_AVX512)
+        ck_assert_int_gt(own, nround * 3);
     if (edges == 2) {
         fprintf(stderr, "kernel: %d minima inside a run whose blend weakens P's "
                         "curvature below half or turns it\n", curved);
@@ -1161,8 +1193,8 @@ END_TEST
 START_TEST(intervals_hold_every_inbox_control)
 {
     enum { NU = 61, NMAX = 23 };
-    static double tau[NU];
-    int round, inside = 0, empty = 0, degenerate = 0;
+    static double tau[NU], Vz[81], out[NU];
+    int round, inside = 0, empty = 0, degenerate = 0, own = 0;
     const int nround = rounds(20000);
     for (round = 0; round < nround; round++) {
         kern_grid K;
@@ -1204,6 +1236,41 @@ START_TEST(intervals_hold_every_inbox_control)
         R.kind = NULL;
         R.n = n;
         kern_intervals(&K, &R, a0, n, lo, hi, kind);
+        if (!bad_row && kern_isa() == KERN_ISA_AVX512) {
+            /* the AVX-512 row kernel's own intervals (R->lo NULL, as dp.c
+             * passes for rows kern_intervals calls row_ok), left in work
+             * by a scan without a bound: kern_intervals' for kind 1, empty
+             * for kind 0 (whose cost is +inf, control -1), every control
+             * for kind 2 */
+            double work[3 * (NMAX + 7)], best[NMAX];
+            int32_t arg[NMAX];
+            const int32_t off = (n + 7) & ~7;
+            kern_grid K2 = K;
+            kern_rows R2 = R;
+            K2.isa = KERN_ISA_AVX512;
+            K2.interp = JDT_INTERP_NEAREST;
+            K2.nth = 9;
+            K2.nw = 9;
+            K2.ihth = 8.0 / (K.thmax - K.thmin);
+            K2.ihw = 8.0 / (K.wmax - K.wmin);
+            K2.hu = hu;
+            K2.ihu = 1.0 / hu;
+            R2.a0 = a0;
+            R2.lo = R2.hi = R2.kind = NULL;
+            R2.work = work;
+            kern_rows_scan(&K2, Vz, &R2, best, arg, out);
+            for (t = 0; t < n; t++) {
+                const double l2 = work[t], h2 = work[off + t];
+                const int okk = kind[t] == 1 ? l2 == lo[t] && h2 == hi[t]
+                                : kind[t] == 0 ? h2 < l2 && arg[t] == -1 && best[t] == INFINITY
+                                               : l2 == 0 && h2 == NU - 1;
+                if (!okk)
+                    ck_abort_msg("round %d node %d: the row kernel's own interval [%g, %g], "
+                                 "kern_intervals' kind %d [%d, %d]",
+                                 round, t, l2, h2, kind[t], lo[t], hi[t]);
+                own++;
+            }
+        }
         for (t = 0; t < n; t++) {
             const int bad = bad_row || !isfinite(q1[t]);
             if (bad) {
@@ -1235,8 +1302,11 @@ START_TEST(intervals_hold_every_inbox_control)
                 empty++;
         }
     }
-    fprintf(stderr, "kernel: intervals of %d nodes, %d empty, %d degenerate\n",
-            inside, empty, degenerate);
+    fprintf(stderr, "kernel: intervals of %d nodes, %d empty, %d degenerate; %d taken "
+                    "by the row kernel itself\n",
+            inside, empty, degenerate, own);
+    if (kern_isa() == KERN_ISA_AVX512)
+        ck_assert_int_gt(own, nround);
     ck_assert_int_gt(inside, nround / 2);
     ck_assert_int_gt(empty, nround / 20);
     ck_assert_int_gt(degenerate, nround / 20);
