@@ -733,7 +733,7 @@ typedef struct runs_row {
      * level, the level's rows less one, and the margin in rows */
     int rm_base_ok;
     int32_t rm_base, rm_span;
-    double rm_dr;
+    double rm_dr, rm_da;
 } runs_row;
 
 static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
@@ -766,8 +766,16 @@ static void runs_setup(const kern_grid *K, const kern_rows *R, runs_row *r)
         const int nearest = K->interp == JDT_INTERP_NEAREST;
         double span;
         int l = 0;
-        r->rm_dr = 1e-10 * (r->mt + (double)K->nth + fabs(r->bt) * (double)(K->nu + 1)) + 1e-9;
-        span = fabs(r->bt) * (double)(K->nu - 1) + 2.0 * r->rm_dr + (nearest ? 2.0 : 5.0);
+        /* the margin: 1e-10 of the magnitudes the positions round with
+         * (as eps, in rows): theta's, the step's over the controls, and
+         * alpha's operands tau3 and a0 (tau3's rounding of min + u hu
+         * included: rm_da |a0| comes per lane); a lane whose margin
+         * reaches 1/4 row keeps V_{k+1}'s minimum */
+        r->rm_dr = 1e-10 * (r->mt + (double)K->nth +
+                            fabs(r->bt) * ((double)(2 * K->nu + 1) + r->tmag * K->ihu)) +
+                   1e-9;
+        r->rm_da = 1e-10 * fabs(r->bt) * K->ihu;
+        span = fabs(r->bt) * (double)(K->nu - 1) + 0.5 + (nearest ? 2.0 : 5.0);
         while (l < KERN_RM_TOP && (double)(2 << l) <= span)
             l++;
         if ((double)(2 << l) > span && (1 << l) <= K->nth) {
@@ -1045,7 +1053,10 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
 
 /* Where dt P(x) + v <= t over controls x (dt P = dv + dc (x - uv)^2, dc
  * the row's): |x - uv| <= rho, the returned half-width, widened by *del
- * for the rounding of dv, dc and uv (NaN where t - v is not finite). */
+ * for the rounding of dv, dc and uv (+inf where t - v is +inf; 0 where
+ * it is NaN, v = +inf: every node the lane reads is then +inf, so no
+ * cost is finite and the callers, which cut only from a finite cost,
+ * take no cut). */
 TGT INL __m512d reach(const scan *s, const runs_row *rr, __m512d t, __m512d v, __m512d dv,
                       __m512d uv, __m512d eps, __m512d *del)
 {
@@ -1064,9 +1075,9 @@ TGT INL __m512d reach(const scan *s, const runs_row *rr, __m512d t, __m512d v, _
  * At + Bt x cross there, from two reads of K->RM at the row's level
  * (runs_setup); else V_{k+1}'s minimum (K->vlow or the band tables),
  * else -inf.  The rows: those the positions round to (nearest) within dr
- * of a half-integer (dr far above the positions' rounding, as eps), or
- * the cells' two (bilinear; one row of margin each side, for the clamp
- * to n - 2).  Rows off the grid read +inf. */
+ * of a half-integer (dr far above the positions' rounding, as eps:
+ * runs_setup), or the cells' two (bilinear; one row of margin each side,
+ * for the clamp to n - 2).  Rows off the grid read +inf. */
 TGT INL __m512d runs_row_low(const kern_grid *K, const scan *s, const runs_row *rr,
                              __mmask8 ok, __m512d At, __m512d Bt, __m512d lod, __m512d hid,
                              int nearest)
@@ -1074,12 +1085,15 @@ TGT INL __m512d runs_row_low(const kern_grid *K, const scan *s, const runs_row *
     const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
     const __m512d pa = _mm512_add_pd(At, _mm512_mul_pd(Bt, lod));
     const __m512d pb = _mm512_add_pd(At, _mm512_mul_pd(Bt, hid));
-    const __m512d dr = _mm512_set1_pd(rr->rm_dr);
+    const __m512d dr = _mm512_add_pd(_mm512_set1_pd(rr->rm_dr),
+                                     _mm512_mul_pd(_mm512_set1_pd(rr->rm_da), _mm512_abs_pd(s->c.a0)));
     __m512d lo = rr->sg > 0.0 ? pa : pb, hi = rr->sg > 0.0 ? pb : pa, vr;
     __m256i r0, r1, ia, ib;
     __mmask8 m;
     if (!rr->rm_base_ok)
         return vmin;
+    /* the level's windows hold the rows of a margin under 1/4 row */
+    ok &= _mm512_cmp_pd_mask(dr, _mm512_set1_pd(0.25), _CMP_LT_OQ);
     if (nearest) {
         lo = _mm512_add_pd(_mm512_sub_pd(lo, dr), s->half);
         hi = _mm512_add_pd(_mm512_add_pd(hi, dr), s->half);
