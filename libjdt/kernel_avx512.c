@@ -1462,8 +1462,10 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
     if (kp_reach) {
         /* (JDT_PROFILE_REACH=1) the first cut's half-width, capped at
          * the controls, from b0 and from the better cost *ub, in 1/1000
-         * controls, over the lanes with both finite */
-        const __m512d vmin = _mm512_set1_pd(K->vlow || K->B ? K->Vmin : -INFINITY);
+         * controls, over the lanes with both finite; V bounded as the
+         * first cut bounds it (runs_prep) */
+        const __m512d vmin = runs_row_low(K, s, rr, ok, At, _mm512_set1_pd(rr->bt), lod, hid,
+                                          nearest);
         const __m512d cap = _mm512_set1_pd((double)K->nu), best = *ub;
         const __m512d ta = cost_thr(b0, rel, tM);
         const __m512d tb = cost_thr(best, rel, tM);
