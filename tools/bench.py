@@ -279,7 +279,7 @@ def split(solve: str, outdir: Path, stages: int) -> int:
         """counter key over counter by, or - where by is 0"""
         return lambda c: fmt.format(c[key] / c[by]) if c.get(by) else "-"
 
-    row("run search: set-up (positions, eps, the box, P's vertex, the first cost, the cut)",
+    row("run search: set-up (the intervals, positions, eps, the box, P's vertex, the first cost, the row minima, the cut)",
         per("ticks_prep", "vectors_runs"))
     row("run search: the walk over the runs", per("ticks_walk", "vectors_runs"))
     row("run search: the exact cost, the hull (bilinear: the tight bound)",
