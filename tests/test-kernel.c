@@ -61,6 +61,43 @@ static void set_box(kern_grid *K, double thmin, double thmax, double ihth,
     K->ihw = ihw;
 }
 
+/* The binary grid of the run search's hand-built tests (box set by
+ * set_box): dt 1/2, controls tau[u] = -10 + u / 4, the AVX-512 kernel
+ * with the run search. */
+static void binary_runs_grid(kern_grid *K, double *tau, int32_t nth, int32_t nw, int32_t nu)
+{
+    int32_t u;
+    K->nth = nth;
+    K->nw = nw;
+    K->nu = nu;
+    K->dt = 0.5;
+    K->half_dt2 = 0.125;
+    K->idt = 2.0;
+    K->ihalf_dt2 = 8.0;
+    for (u = 0; u < nu; u++)
+        tau[u] = -10.0 + (double)u * 0.25;
+    K->tau = tau;
+    K->ihu = 4.0;
+    K->hu = 0.25;
+    K->isa = KERN_ISA_AVX512;
+    K->runs = 1;
+}
+
+/* Node t of a row, as the rule takes it. */
+static kern_node rows_node(const kern_rows *R, int32_t t)
+{
+    kern_node nd;
+    memset(&nd, 0, sizeof nd);
+    nd.th = R->th;
+    nd.w = R->w[t];
+    nd.a0 = R->a0[t];
+    nd.inv_a1 = R->inv_a1;
+    nd.q[0] = R->q0[t];
+    nd.q[1] = R->q1[t];
+    nd.q[2] = R->q2;
+    return nd;
+}
+
 /* The rule, scalar and branchy, independent of kernel.c's loops. */
 static int32_t oracle(const kern_grid *K, const double *V, const kern_node *n,
                       int32_t lo, int32_t hi, double *best)
@@ -106,6 +143,49 @@ static int32_t oracle(const kern_grid *K, const double *V, const kern_node *n,
         }
     }
     return arg;
+}
+
+/* The first node t of row R whose kernel result (best[t], arg[t]) is not
+ * the rule's over [lo[t], hi[t]] (*b, *bb), or -1. */
+static int32_t row_disagrees(const kern_grid *K, const double *V, const kern_rows *R,
+                             const int32_t *lo, const int32_t *hi, const double *best,
+                             const int32_t *arg, int32_t *b, double *bb)
+{
+    int32_t t;
+    for (t = 0; t < R->n; t++) {
+        const kern_node nd = rows_node(R, t);
+        *b = oracle(K, V, &nd, lo[t], hi[t], bb);
+        if (!(arg[t] == *b && memcmp(&best[t], bb, sizeof *bb) == 0))
+            return t;
+    }
+    return -1;
+}
+
+/* Whether this CPU runs the AVX-512 kernel; if not, says which test
+ * does not run. */
+static int have_avx512(const char *test)
+{
+    if (kern_isa() == KERN_ISA_AVX512)
+        return 1;
+    fprintf(stderr, "kernel: no AVX-512 kernel here: %s not run\n", test);
+    return 0;
+}
+
+/* [*lo, *hi] widened to every control whose successor from (th, w)
+ * lies in K's box, as the rule tests it (kern_rows' contract). */
+static void hold_inbox(const kern_grid *K, double th0, double inv_a1, double w, double a0,
+                       int32_t *lo, int32_t *hi)
+{
+    int32_t u;
+    for (u = 0; u < K->nu; u++) {
+        const double alpha = (K->tau[u] - a0) * inv_a1;
+        const double th = th0 + w * K->dt + alpha * K->half_dt2;
+        const double ww = w + alpha * K->dt;
+        if (th >= K->thmin && th <= K->thmax && ww >= K->wmin && ww <= K->wmax) {
+            *lo = u < *lo ? u : *lo;
+            *hi = u > *hi ? u : *hi;
+        }
+    }
 }
 
 /* W[i nw + j] = min V over the win x win nodes from (i, j). */
@@ -598,15 +678,7 @@ static void rows_rounds(int nround, int edges)
         for (t = 0; t < n; t++) {
             /* kern_rows' contract (dp.c node_interval): [lo, hi] holds every
              * control whose successor is in the box */
-            for (u = 0; u < NU; u++) {
-                const double alpha = (tau[u] - a0[t]) * R.inv_a1;
-                const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
-                const double ww = w[t] + alpha * K.dt;
-                if (th >= K.thmin && th <= K.thmax && ww >= K.wmin && ww <= K.wmax) {
-                    lo[t] = u < lo[t] ? u : lo[t];
-                    hi[t] = u > hi[t] ? u : hi[t];
-                }
-            }
+            hold_inbox(&K, R.th, R.inv_a1, w[t], a0[t], &lo[t], &hi[t]);
         }
         R.w = w;
         R.a0 = a0;
@@ -652,25 +724,15 @@ static void rows_rounds(int nround, int edges)
                     int32_t arg2[NMAX];
                     R2.lo = R2.hi = R2.kind = NULL;
                     R2.work = work2;
+                    double bb;
+                    int32_t b;
                     kern_rows_scan(&K, V, &R2, best2, arg2, out);
-                    for (t = 0; t < n; t++) {
-                        kern_node nd;
-                        double bb;
-                        int32_t b;
-                        nd.th = R.th;
-                        nd.w = w[t];
-                        nd.a0 = a0[t];
-                        nd.inv_a1 = R.inv_a1;
-                        nd.q[0] = q0[t];
-                        nd.q[1] = q1[t];
-                        nd.q[2] = R.q2;
-                        b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
-                        if (!(arg2[t] == b && memcmp(&best2[t], &bb, sizeof bb) == 0))
-                            ck_abort_msg("round %d band %d node %d of %d, own intervals: "
-                                         "index %d cost %.17g, rule %d %.17g",
-                                         round, band, t, n, arg2[t], best2[t], b, bb);
-                        own++;
-                    }
+                    t = row_disagrees(&K, V, &R, lo, hi, best2, arg2, &b, &bb);
+                    if (t >= 0)
+                        ck_abort_msg("round %d band %d node %d of %d, own intervals: "
+                                     "index %d cost %.17g, rule %d %.17g",
+                                     round, band, t, n, arg2[t], best2[t], b, bb);
+                    own += n;
                 }
                 if (isa == 1 && band == 2) {
                     /* rows the run search takes */
@@ -694,13 +756,7 @@ static void rows_rounds(int nround, int edges)
                                          round, K.isa, t, kind[t]);
                         continue;
                     }
-                    nd.th = R.th;
-                    nd.w = w[t];
-                    nd.a0 = a0[t];
-                    nd.inv_a1 = R.inv_a1;
-                    nd.q[0] = q0[t];
-                    nd.q[1] = q1[t];
-                    nd.q[2] = R.q2;
+                    nd = rows_node(&R, t);
                     b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
                     if (!(arg[t] == b && memcmp(&best[t], &bb, sizeof bb) == 0))
                         ck_abort_msg("round %d isa %d band %d node %d of %d: index %d "
@@ -844,10 +900,8 @@ START_TEST(runs_corner_nodes)
     enum { NTH = 9, NW = 33, NU = 81, U = 40 };
     static double V[NTH * NW], tau[NU], out[NU];
     int trial, corners = 0, checked = 0;
-    if (kern_isa() != KERN_ISA_AVX512) {
-        fprintf(stderr, "kernel: no AVX-512 kernel here: the corner test not run\n");
+    if (!have_avx512("the corner test"))
         return;
-    }
     for (trial = 0; trial < rounds(20000); trial++) {
         kern_grid K;
         kern_rows R;
@@ -860,20 +914,7 @@ START_TEST(runs_corner_nodes)
         memset(&K, 0, sizeof K);
         K.interp = JDT_INTERP_NEAREST;
         set_box(&K, -8.0, 8.0, 0.5, -16.0, 16.0, 1.0);
-        K.nth = NTH;
-        K.nw = NW;
-        K.nu = NU;
-        K.dt = 0.5;
-        K.half_dt2 = 0.125;
-        K.idt = 2.0;
-        K.ihalf_dt2 = 8.0;
-        for (u = 0; u < NU; u++)
-            tau[u] = -10.0 + (double)u * 0.25;
-        K.tau = tau;
-        K.ihu = 4.0;
-        K.hu = 0.25;
-        K.isa = KERN_ISA_AVX512;
-        K.runs = 1;
+        binary_runs_grid(&K, tau, NTH, NW, NU);
         /* alpha(40) = 0: positions (th + w/2 + 8)/2 = 4.5, w + 16 = 16.5;
          * moved by about the positions' ulps (2e-15 and 4e-15) or less,
          * each axis its own way */
@@ -947,11 +988,8 @@ START_TEST(runs_row_minima)
     enum { NTH = 40, NW = 33, NU = 81, NMAX = 19 };
     static double V[NTH * NW], CC[NTH * NW], RM[(KERN_RM_TOP + 1) * NTH], tau[NU], out[NU];
     int trial, checked = 0, top = 0;
-    long long surv = 0, surv0 = 0;
-    if (kern_isa() != KERN_ISA_AVX512) {
-        fprintf(stderr, "kernel: no AVX-512 kernel here: the row minima test not run\n");
+    if (!have_avx512("the row minima test"))
         return;
-    }
     for (trial = 0; trial < rounds(3000); trial++) {
         kern_grid K;
         kern_rows R;
@@ -960,20 +998,7 @@ START_TEST(runs_row_minima)
         memset(&K, 0, sizeof K);
         K.interp = trial % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
         set_box(&K, -8.0, -8.0 + 0.5 * (NTH - 1), 2.0, -16.0, 16.0, 1.0);
-        K.nth = NTH;
-        K.nw = NW;
-        K.nu = NU;
-        K.dt = 0.5;
-        K.half_dt2 = 0.125;
-        K.idt = 2.0;
-        K.ihalf_dt2 = 8.0;
-        for (u = 0; u < NU; u++)
-            tau[u] = -10.0 + (double)u * 0.25;
-        K.tau = tau;
-        K.ihu = 4.0;
-        K.hu = 0.25;
-        K.isa = KERN_ISA_AVX512;
-        K.runs = 1;
+        binary_runs_grid(&K, tau, NTH, NW, NU);
         K.vlow = 1;
         for (u = 0; u < NTH * NW; u++)
             V[u] = u / NW < 4 ? -100.0
@@ -999,15 +1024,7 @@ START_TEST(runs_row_minima)
             q1[t] = 0.0;
             lo[t] = NU;
             hi[t] = -1;
-            for (u = 0; u < NU; u++) {
-                const double alpha = (tau[u] - a0[t]) * R.inv_a1;
-                const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
-                const double ww = w[t] + alpha * K.dt;
-                if (th >= K.thmin && th <= K.thmax && ww >= K.wmin && ww <= K.wmax) {
-                    lo[t] = u < lo[t] ? u : lo[t];
-                    hi[t] = u > hi[t] ? u : hi[t];
-                }
-            }
+            hold_inbox(&K, R.th, R.inv_a1, w[t], a0[t], &lo[t], &hi[t]);
             if (lo[t] > hi[t]) {
                 lo[t] = 0;
                 hi[t] = 0;
@@ -1026,30 +1043,22 @@ START_TEST(runs_row_minima)
         for (pass = 0; pass < 2; pass++) {
             K.RM = pass ? RM : NULL;
             kern_rows_scan(&K, V, &R, best, arg, out);
-            for (t = 0; t < n; t++) {
-                kern_node nd;
+            {
                 double bb;
                 int32_t b;
-                const double l2 = work[t], h2 = work[((n + 7) & ~7) + t];
-                nd.th = R.th;
-                nd.w = w[t];
-                nd.a0 = a0[t];
-                nd.inv_a1 = R.inv_a1;
-                nd.q[0] = q0[t];
-                nd.q[1] = q1[t];
-                nd.q[2] = R.q2;
-                b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
-                if (!(arg[t] == b && memcmp(&best[t], &bb, sizeof bb) == 0))
+                t = row_disagrees(&K, V, &R, lo, hi, best, arg, &b, &bb);
+                if (t >= 0)
                     ck_abort_msg("trial %d pass %d node %d of %d (%s): index %d cost %.17g, "
                                  "rule %d %.17g",
                                  trial, pass, t, n, trial % 2 ? "bilinear" : "nearest",
                                  arg[t], best[t], b, bb);
-                checked++;
-                if (pass)
-                    surv += h2 >= l2 ? (long long)(h2 - l2 + 1) : 0;
-                else
-                    surv0 += h2 >= l2 ? (long long)(h2 - l2 + 1) : 0;
-                if (pass && b >= 0) {
+            }
+            checked += n;
+            for (t = 0; t < n && pass; t++) {
+                double bb;
+                const kern_node nd = rows_node(&R, t);
+                const int32_t b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
+                if (b >= 0) {
                     const double alpha = (tau[b] - a0[t]) * R.inv_a1;
                     const double th = R.th + w[t] * K.dt + alpha * K.half_dt2;
                     top += (th - K.thmin) * K.ihth > NTH - 4.0;
@@ -1057,9 +1066,8 @@ START_TEST(runs_row_minima)
             }
         }
     }
-    fprintf(stderr, "kernel: row minima: %d nodes checked, %d minima in the last four rows; "
-                    "%lld controls survive, %lld with V's minimum alone\n",
-            checked, top, surv, surv0);
+    fprintf(stderr, "kernel: row minima: %d nodes checked, %d minima in the last four rows\n",
+            checked, top);
     ck_assert_int_gt(top, checked / 20);
 }
 END_TEST
