@@ -388,26 +388,23 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.kind = sc->kind;
     R.n = c->nw;
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
-    if (c->kg.isa == KERN_ISA_AVX512 && R.inv_a1 - R.inv_a1 == 0.0 && R.q2 > 0.0 &&
-        R.q2 - R.q2 == 0.0) {
-        /* kern_intervals' row_ok: the AVX-512 kernel takes each node's
-         * interval itself, with kern_intervals' operations, and gives a
-         * node of its kind 0 +inf and -1 and one of its kind 2 every
-         * control (kernel_avx512.c rows_interval) */
+    if (c->kg.isa == KERN_ISA_AVX512 && kern_row_ok(&R)) {
+        /* the AVX-512 kernel takes each node's interval itself, with
+         * kern_intervals' operations, and gives a node of its kind 0 +inf
+         * and -1 and one of its kind 2 every control (kernel_avx512.c
+         * rows_interval): every node as kind 1 */
         R.lo = R.hi = R.kind = NULL;
-        kern_rows_scan(&c->kg, Vnext, &R, V, sc->arg, sc->cost);
-        for (j = 0; j < c->nw; j++)
-            ctrl[j] = (int16_t)sc->arg[j];
-        return;
+    } else {
+        kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
     }
-    kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
     kern_rows_scan(&c->kg, Vnext, &R, V, sc->arg, sc->cost);
     {
         /* the common row, every node scanned: its controls as int16 in
          * one pass that vectorises */
         int32_t other = 0;
-        for (j = 0; j < c->nw; j++)
-            other |= sc->kind[j] ^ 1;
+        if (R.kind)
+            for (j = 0; j < c->nw; j++)
+                other |= sc->kind[j] ^ 1;
         if (!other) {
             for (j = 0; j < c->nw; j++)
                 ctrl[j] = (int16_t)sc->arg[j];

@@ -272,6 +272,12 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
  * not strictly convex: the reference loop scans it). */
 void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
                     int32_t n, int32_t *lo, int32_t *hi, int32_t *kind);
+/* kern_intervals' test of the row itself: 1/a1 finite, q2 > 0 and
+ * finite (where it fails every node is of kind 2). */
+static inline int kern_row_ok(const kern_rows *R)
+{
+    return (R->inv_a1 - R->inv_a1 == 0.0) & (R->q2 > 0.0) & (R->q2 - R->q2 == 0.0);
+}
 
 /* The least of v[0..n-1], +inf if none is less (a stage's minimum), by
  * K->isa's kernel. */

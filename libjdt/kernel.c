@@ -219,7 +219,7 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
                  ia1 = R->inv_a1, iA1 = R->inv_A1, q2 = R->q2;
     const double *restrict wv = R->w, *restrict q0v = R->q0, *restrict q1v = R->q1;
     const double top = (double)(K->nu - 1);
-    const int row_ok = KERN_FINITE(ia1) & (q2 > 0.0) & KERN_FINITE(q2);
+    const int row_ok = kern_row_ok(R);
     int32_t t;
     for (t = 0; t < n; t++) {
         const double w = wv[t];
