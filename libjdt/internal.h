@@ -112,7 +112,21 @@ typedef struct task_row {
     arm_inertia D;
     double tau1[3];    /* d tau / d alpha */
     double taud1[3];   /* d tau_d / d alpha */
+    /* The w3-dependent terms as quadratics in w3 (dtheta_{1,2} are affine
+     * in w3 and the bias is quadratic in the velocities), evaluated by
+     * task_quad: ddtheta0_{1,2}, tau0 and tau_d0 at alpha = 0 */
+    double pdd[2][3];
+    double ptau[3][3];
+    double ptaud[3][3];
 } task_row;
+
+/* c[0] + w (c[1] + w c[2]): every path evaluates the row's quadratics in
+ * w3 with this one expression (task_state_eval, kern_states), so that
+ * they agree bit for bit */
+static inline double task_quad(const double c[3], double w)
+{
+    return c[0] + w * (c[1] + w * c[2]);
+}
 
 typedef struct task_ctx {
     arm_coef arm;

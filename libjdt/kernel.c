@@ -28,50 +28,25 @@ void kern_states(const task_ctx *c, const task_row *r, int criterion,
                  const double *restrict w3v, int32_t n, double *restrict a0v,
                  double *restrict q0v, double *restrict q1v)
 {
-    const arm_coef *k = &c->arm;
-    const double l0 = k->l[0], l1 = k->l[1], l2 = k->l[2];
-    const double c0 = r->cphi[0], c1 = r->cphi[1], c2 = r->cphi[2];
-    const double s0 = r->sphi[0], s1 = r->sphi[1], s2 = r->sphi[2];
-    const double v00 = r->v0[0], v01 = r->v0[1], f0 = r->f[0], f1 = r->f[1];
-    const double xdd0 = r->xdd[0], xdd1 = r->xdd[1];
-    const double J0 = r->Jinv[0], J1 = r->Jinv[1], J2 = r->Jinv[2],
-                 J3 = r->Jinv[3];
-    const double As2 = k->A * r->s2, Bs23 = k->B * r->s23, Cs3 = k->C * r->s3;
-    const double D11 = r->D.D11, D12 = r->D.D12, D13 = r->D.D13,
-                 D22 = r->D.D22, D23 = r->D.D23;
-    const double d1 = k->d1, d2 = k->d2;
+    /* task_state_eval's tau0 (or tau_d0) as the row's quadratics in w3,
+     * with task_quad's expression, then criterion_quad's */
     const int p1 = criterion == JDT_CRITERION_P1;
+    const double(*g)[3] = p1 ? r->ptaud : r->ptau;
+    const double a0c[3] = {r->ptau[2][0], r->ptau[2][1], r->ptau[2][2]};
+    const double g0c[3] = {g[0][0], g[0][1], g[0][2]};
+    const double g1c[3] = {g[1][0], g[1][1], g[1][2]};
+    const double g2c[3] = {g[2][0], g[2][1], g[2][2]};
     const double e0 = p1 ? r->taud1[0] : r->tau1[0];
     const double e1 = p1 ? r->taud1[1] : r->tau1[1];
     const double e2 = p1 ? r->taud1[2] : r->tau1[2];
     int32_t j;
+    (void)c;
     for (j = 0; j < n; j++) {
         const double w3 = w3v[j];
-        /* task_state_eval */
-        const double dth0 = v00 + f0 * w3;
-        const double dth1 = v01 + f1 * w3;
-        const double wa = dth0, wb = wa + dth1, wc = wb + w3;
-        const double q0 = wa * wa * l0, q1 = wb * wb * l1, q2 = wc * wc * l2;
-        const double jx = ((0.0 - q0 * c0) - q1 * c1) - q2 * c2;
-        const double jy = ((0.0 - q0 * s0) - q1 * s1) - q2 * s2;
-        const double ax = xdd0 - jx, ay = xdd1 - jy;
-        const double dd0 = J0 * ax + J1 * ay;
-        const double dd1 = J2 * ax + J3 * ay;
-        /* arm_bias_eval(s2, s3, s23, dth0, dth1, w3) */
-        const double w12 = dth0 + dth1;
-        const double c3term = Cs3 * w3 * (2.0 * w12 + w3);
-        const double h0 = -As2 * dth1 * (dth0 + w12) -
-                          Bs23 * (dth1 + w3) * (dth0 + w12 + w3) - c3term;
-        const double h1 = (As2 + Bs23) * dth0 * dth0 - c3term;
-        const double h2 = Bs23 * dth0 * dth0 + Cs3 * w12 * w12;
-        /* arm_mul(D, (dd0, dd1, 0)) + h */
-        const double t0 = (D11 * dd0 + D12 * dd1 + D13 * 0.0) + h0;
-        const double t1 = (D12 * dd0 + D22 * dd1 + D23 * 0.0) + h1;
-        const double t2 = (D13 * dd0 + D23 * dd1 + r->D.D33 * 0.0) + h2;
-        const double g0 = p1 ? t0 - d1 * dd0 : t0;
-        const double g1 = p1 ? t1 - d2 * dd1 : t1;
-        const double g2 = t2;
-        a0v[j] = t2;
+        const double g0 = task_quad(g0c, w3);
+        const double g1 = task_quad(g1c, w3);
+        const double g2 = task_quad(g2c, w3);
+        a0v[j] = task_quad(a0c, w3);
         /* criterion_quad */
         q0v[j] = g0 * g0 + g1 * g1 + g2 * g2;
         q1v[j] = 2.0 * (g0 * e0 + g1 * e1 + g2 * e2);

@@ -80,6 +80,89 @@ int jdt_ik(const jdt_robot *r, const double tip[2], double theta3, int elbow,
     return JDT_OK;
 }
 
+/* Quadratics in w3, x[0] + x[1] w3 + x[2] w3^2: y = a x + b z */
+static void q_lin(double a, const double x[3], double b, const double z[3],
+                  double y[3])
+{
+    int i;
+    for (i = 0; i < 3; i++)
+        y[i] = a * x[i] + b * z[i];
+}
+
+/* the product of two affine functions (x0 + x1 w3)(z0 + z1 w3) */
+static void q_mul(const double x[2], const double z[2], double y[3])
+{
+    y[0] = x[0] * z[0];
+    y[1] = x[0] * z[1] + x[1] * z[0];
+    y[2] = x[1] * z[1];
+}
+
+/* The row's w3-dependent terms as quadratics in w3 (task_row.pdd, ptau,
+ * ptaud): the operations of task_state_eval's physics on coefficients.
+ * With dtheta = (v0 + f w3, w3), the tip's velocity product Jdot qd and
+ * the bias h are quadratic in w3, and ddtheta0 = Jinv (xdd - Jdot qd). */
+static void row_quads(const task_ctx *c, task_row *r)
+{
+    const arm_coef *k = &c->arm;
+    const double *l = k->l;
+    const double As2 = k->A * r->s2, Bs23 = k->B * r->s23, Cs3 = k->C * r->s3;
+    /* the absolute link rates wa, wb, wc and dtheta1, dtheta2, w3 */
+    const double d0[2] = {r->v0[0], r->f[0]}, d1[2] = {r->v0[1], r->f[1]};
+    const double wb[2] = {d0[0] + d1[0], d0[1] + d1[1]};
+    const double wc[2] = {wb[0], wb[1] + 1.0};
+    const double w3[2] = {0.0, 1.0};
+    double sq[3][3], jx[3], jy[3], ax[3], ay[3], h[3][3], t[3];
+    double a[2], b[2];
+    int i;
+    q_mul(d0, d0, sq[0]);
+    q_mul(wb, wb, sq[1]);
+    q_mul(wc, wc, sq[2]);
+    for (i = 0; i < 3; i++) {
+        /* Jdot qd = -sum_i l_i (abs rate i)^2 (cos phi_i, sin phi_i) */
+        jx[i] = -(l[0] * r->cphi[0] * sq[0][i] + l[1] * r->cphi[1] * sq[1][i] +
+                  l[2] * r->cphi[2] * sq[2][i]);
+        jy[i] = -(l[0] * r->sphi[0] * sq[0][i] + l[1] * r->sphi[1] * sq[1][i] +
+                  l[2] * r->sphi[2] * sq[2][i]);
+        ax[i] = (i == 0 ? r->xdd[0] : 0.0) - jx[i];
+        ay[i] = (i == 0 ? r->xdd[1] : 0.0) - jy[i];
+    }
+    q_lin(r->Jinv[0], ax, r->Jinv[1], ay, r->pdd[0]);
+    q_lin(r->Jinv[2], ax, r->Jinv[3], ay, r->pdd[1]);
+    /* arm_bias_eval with w1 = d0, w2 = d1, w12 = wb */
+    {
+        double p1[3], p2[3], c3[3];
+        /* c3term = C s3 w3 (2 w12 + w3) */
+        a[0] = 2.0 * wb[0];
+        a[1] = 2.0 * wb[1] + 1.0;
+        q_mul(w3, a, c3);
+        /* h0 = -A s2 w2 (w1 + w12) - B s23 (w2 + w3)(w1 + w12 + w3) - c3term */
+        a[0] = d0[0] + wb[0];
+        a[1] = d0[1] + wb[1];
+        q_mul(d1, a, p1);
+        a[1] += 1.0;
+        b[0] = d1[0];
+        b[1] = d1[1] + 1.0;
+        q_mul(b, a, p2);
+        for (i = 0; i < 3; i++) {
+            h[0][i] = -As2 * p1[i] - Bs23 * p2[i] - Cs3 * c3[i];
+            h[1][i] = (As2 + Bs23) * sq[0][i] - Cs3 * c3[i];
+            h[2][i] = Bs23 * sq[0][i] + Cs3 * sq[1][i];
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        /* tau0 = D (ddtheta0_1, ddtheta0_2, 0) + h; tau_d0 less Dhat's part */
+        t[0] = r->D.D11 * r->pdd[0][i] + r->D.D12 * r->pdd[1][i] + h[0][i];
+        t[1] = r->D.D12 * r->pdd[0][i] + r->D.D22 * r->pdd[1][i] + h[1][i];
+        t[2] = r->D.D13 * r->pdd[0][i] + r->D.D23 * r->pdd[1][i] + h[2][i];
+        r->ptau[0][i] = t[0];
+        r->ptau[1][i] = t[1];
+        r->ptau[2][i] = t[2];
+        r->ptaud[0][i] = t[0] - k->d1 * r->pdd[0][i];
+        r->ptaud[1][i] = t[1] - k->d2 * r->pdd[1][i];
+        r->ptaud[2][i] = t[2];
+    }
+}
+
 int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
 {
     const double *l = c->arm.l;
@@ -136,6 +219,7 @@ int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
     r->taud1[1] = r->tau1[1] - k->d2 * r->f[1];
     r->taud1[2] = r->tau1[2] - k->d3;
     r->a1 = r->tau1[2];
+    row_quads(c, r);
     f3 = fabs(r->sin_psi);
     r->feasible = f3 >= c->sing_min && fabs(r->a1) >= c->a1_min;
     return r->feasible;
@@ -144,33 +228,18 @@ int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
 void task_state_eval(const task_ctx *c, const task_row *r, double w3,
                      task_state *s)
 {
-    const arm_coef *k = &c->arm;
-    const double *l = k->l;
-    double w[3], a[2], h[3], jx = 0.0, jy = 0.0;
     int i;
+    (void)c;
     s->dtheta[0] = r->v0[0] + r->f[0] * w3;
     s->dtheta[1] = r->v0[1] + r->f[1] * w3;
     s->dtheta[2] = w3;
-    w[0] = s->dtheta[0];
-    w[1] = w[0] + s->dtheta[1];
-    w[2] = w[1] + w3;
-    for (i = 0; i < 3; i++) {
-        const double w2 = w[i] * w[i] * l[i];
-        jx -= w2 * r->cphi[i];
-        jy -= w2 * r->sphi[i];
-    }
-    a[0] = r->xdd[0] - jx;
-    a[1] = r->xdd[1] - jy;
-    s->ddtheta0[0] = r->Jinv[0] * a[0] + r->Jinv[1] * a[1];
-    s->ddtheta0[1] = r->Jinv[2] * a[0] + r->Jinv[3] * a[1];
+    s->ddtheta0[0] = task_quad(r->pdd[0], w3);
+    s->ddtheta0[1] = task_quad(r->pdd[1], w3);
     s->ddtheta0[2] = 0.0;
-    arm_bias_eval(k, r->s2, r->s3, r->s23, s->dtheta[0], s->dtheta[1], w3, h);
-    arm_mul(&r->D, s->ddtheta0, s->tau0);
-    for (i = 0; i < 3; i++)
-        s->tau0[i] += h[i];
-    s->taud0[0] = s->tau0[0] - k->d1 * s->ddtheta0[0];
-    s->taud0[1] = s->tau0[1] - k->d2 * s->ddtheta0[1];
-    s->taud0[2] = s->tau0[2];
+    for (i = 0; i < 3; i++) {
+        s->tau0[i] = task_quad(r->ptau[i], w3);
+        s->taud0[i] = task_quad(r->ptaud[i], w3);
+    }
     s->a0 = s->tau0[2];
 }
 
