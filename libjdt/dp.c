@@ -80,6 +80,7 @@ typedef struct dp_ctx {
     int32_t nbth, nbw;
     kern_grid kg;                   /* the grid for kernel.c */
     const double *wnode;            /* dtheta3 node values */
+    const double *c3n, *s3n;        /* cos and sin of the theta3 nodes */
 } dp_ctx;
 
 static int feas_table(const void *ud, int32_t i)
@@ -434,12 +435,12 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
 
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.
  * Returns 1 if the row's state is feasible. */
-static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
-                  double *V, int16_t *ctrl, const dp_scratch *sc)
+static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
+                  const double *Vnext, double *V, int16_t *ctrl,
+                  const dp_scratch *sc)
 {
     const jdt_problem *p = c->p;
     const int32_t N = p->grid.stages;
-    const double t = p->path.duration * (double)k / (double)(N - 1);
     const int last = (k == N - 1), to_terminal = (k == N - 2);
     const int fast = c->fast && !last && !to_terminal;
     dp_node n;
@@ -447,7 +448,7 @@ static int dp_row(const dp_ctx *c, int32_t k, int32_t i, const double *Vnext,
     int32_t j;
 
     n.th = axis_node(c->ath, c->hth, i);
-    if (!task_row_eval(&c->task, t, n.th, &r)) {
+    if (!task_row_eval_at(&c->task, at, n.th, c->c3n[i], c->s3n[i], 0, &r)) {
         for (j = 0; j < c->nw; j++) {
             V[j] = INFINITY;
             ctrl[j] = -1;
@@ -728,7 +729,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     jdt_solve_options o;
     dp_ctx c;
     pf_writer *w = NULL;
-    double *Vnext = NULL, *Vcur = NULL, *tau = NULL, *wnode = NULL;
+    double *Vnext = NULL, *Vcur = NULL, *tau = NULL, *wnode = NULL, *thcs = NULL;
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
@@ -898,6 +899,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
      * repeat the last dtheta3 and are never read */
     c.nwp = (c.nw + 15) & ~(int32_t)15;
     wnode = malloc((size_t)c.nwp * sizeof *wnode);
+    thcs = malloc(2 * (size_t)c.nth * sizeof *thcs);
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = malloc((size_t)threads * (3u * (size_t)c.nwp + (size_t)c.nu) *
                      sizeof *scratch);
@@ -912,7 +914,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
                    ((c.prune || c.band) && !c.win) || (c.cells && !c.cmin) ||
                    (rbytes && !c.rowmin))) ||
         !feas ||
-        !tau || !wnode || (c.band && !c.bandtmp) ||
+        !tau || !wnode || !thcs || (c.band && !c.bandtmp) ||
         !sc || !scratch || ((c.prune || c.rows) && !batch)) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values and the "
@@ -930,6 +932,14 @@ int jdt_solve(const jdt_problem *p, const char *path,
             wnode[j] = axis_node(c.aw, c.hw, j);
         for (; j < c.nwp; j++)
             wnode[j] = wnode[c.nw - 1];
+        for (j = 0; j < c.nth; j++) {
+            /* as task_row_eval takes them */
+            const double th = axis_node(c.ath, c.hth, j);
+            thcs[j] = cos(th);
+            thcs[c.nth + j] = sin(th);
+        }
+        c.c3n = thcs;
+        c.s3n = thcs + c.nth;
         for (t = 0; t < threads; t++) {
             double *b = scratch + (size_t)t * (3u * (size_t)c.nwp + (size_t)c.nu);
             sc[t].a0 = b;
@@ -1050,9 +1060,11 @@ int jdt_solve(const jdt_problem *p, const char *path,
         double vmin = INFINITY;
         int wrc = JDT_OK;
         jdt_error werr;
+        task_at at; /* the path's point at t_k, shared by the rows */
         int32_t i;
         if (!slab)
             goto out;
+        task_at_eval(&c.task, p->path.duration * (double)k / (double)(N - 1), &at);
 #ifdef JDT_HAVE_OPENMP
 #pragma omp parallel num_threads(threads)
 #endif
@@ -1072,7 +1084,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
 #else
                 const dp_scratch *mine = &sc[0];
 #endif
-                nfeas += dp_row(&c, k, i, Vnext, Vcur + off, slab + off, mine);
+                nfeas += dp_row(&c, k, &at, i, Vnext, Vcur + off, slab + off, mine);
                 if (c.kg.vlow) {
                     /* the stage's minimum, and the row's (kg.RM), from
                      * the row while it is hot */
@@ -1171,6 +1183,7 @@ out:
     free(feas);
     free(tau);
     free(wnode);
+    free(thcs);
     free(sc);
     free(scratch);
     free(c.bandtmp);

@@ -139,6 +139,18 @@ void task_ctx_init(task_ctx *c, const jdt_problem *p);
 /* Fill the row at (t, theta3). Returns 1 if feasible. */
 int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r);
 
+/* The path's point at t, shared by a stage's rows. */
+typedef struct task_at {
+    double x[2], xd[2], xdd[2];
+} task_at;
+void task_at_eval(const task_ctx *c, double t, task_at *a);
+/* task_row_eval with the path's point a (task_at_eval) and c3, s3 =
+ * cos(theta3), sin(theta3) given, bit for bit the same row; angles = 0
+ * leaves theta[0..1] and phi NaN (the solver reads only their cosines and
+ * sines, which come from the IK without trig). */
+int task_row_eval_at(const task_ctx *c, const task_at *a, double theta3,
+                     double c3, double s3, int angles, task_row *r);
+
 /* The dtheta3-dependent part: dtheta, ddtheta0 and the affine torques. */
 typedef struct task_state {
     double dtheta[3];

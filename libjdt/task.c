@@ -163,28 +163,96 @@ static void row_quads(const task_ctx *c, task_row *r)
     }
 }
 
-int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
+void task_at_eval(const task_ctx *c, double t, task_at *a)
+{
+    path_point(&c->path, t, a->x, a->xd, a->xdd);
+}
+
+/* (a + i b)(c + i d) into y */
+static void c_mul(const double x[2], const double z[2], double y[2])
+{
+    const double re = x[0] * z[0] - x[1] * z[1], im = x[0] * z[1] + x[1] * z[0];
+    y[0] = re;
+    y[1] = im;
+}
+
+int task_row_eval_at(const task_ctx *c, const task_at *a, double theta3,
+                     double c3, double s3, int angles, task_row *r)
 {
     const double *l = c->arm.l;
     const arm_coef *k = &c->arm;
-    double x[2], ex[3], ey[3], J1[2], J2[2], J3[2], det, f3;
-    int i, ok;
+    const double *x = a->x;
+    /* the virtual link rho e^{i beta} = l2 + l3 e^{i theta3} and the
+     * virtual elbow psi: ik_virtual's operations */
+    const double wx = l[1] + l[2] * c3, wy = l[2] * s3;
+    const double rho2 = wx * wx + wy * wy, rho = sqrt(rho2);
+    const double r2 = x[0] * x[0] + x[1] * x[1];
+    double ex[3], ey[3], J1[2], J2[2], J3[2], det, f3, cpsi, spsi;
+    double e0[2], e1[2], e2[2], ep[2], eb[2], e23[2];
+    const double e3[2] = {c3, s3};
+    int i;
 
-    path_point(&c->path, t, x, r->xd, r->xdd);
-    ok = ik_virtual(l, x, theta3, c->elbow, r->theta, &r->sin_psi);
-    r->ik = ok;
-    if (!ok) {
-        r->feasible = 0;
-        r->sin_psi = 0.0;
-        r->a1 = 0.0;
+    r->xd[0] = a->xd[0];
+    r->xd[1] = a->xd[1];
+    r->xdd[0] = a->xdd[0];
+    r->xdd[1] = a->xdd[1];
+    r->ik = 0;
+    r->feasible = 0;
+    r->sin_psi = 0.0;
+    r->a1 = 0.0;
+    if (!(rho > 0.0))
         return 0;
+    cpsi = (r2 - l[0] * l[0] - rho2) / (2.0 * l[0] * rho);
+    if (!(cpsi >= -1.0 && cpsi <= 1.0))
+        return 0;
+    spsi = (double)c->elbow * sqrt(1.0 - cpsi * cpsi);
+    r->ik = 1;
+    r->sin_psi = spsi;
+    /* the links' directions as unit complex numbers, without trig:
+     * tip = e^{i theta1} (l1 + rho e^{i psi}), theta2 = psi - beta */
+    ep[0] = cpsi;
+    ep[1] = spsi;
+    {
+        const double irho = 1.0 / rho;
+        eb[0] = wx * irho;
+        eb[1] = -wy * irho; /* e^{-i beta} */
     }
-    r->phi[0] = r->theta[0];
-    r->phi[1] = r->phi[0] + r->theta[1];
-    r->phi[2] = r->phi[1] + theta3;
+    {
+        const double X = l[0] + rho * cpsi, Y = rho * spsi, den = X * X + Y * Y;
+        if (den > 0.0) {
+            const double iden = 1.0 / den;
+            e0[0] = (x[0] * X + x[1] * Y) * iden;
+            e0[1] = (x[1] * X - x[0] * Y) * iden;
+        } else {
+            const double th0 = atan2(x[1], x[0]) - atan2(Y, X);
+            e0[0] = cos(th0);
+            e0[1] = sin(th0);
+        }
+    }
+    c_mul(ep, eb, e1);  /* e^{i theta2} */
+    c_mul(e1, e3, e23); /* e^{i (theta2 + theta3)} */
+    r->cphi[0] = e0[0];
+    r->sphi[0] = e0[1];
+    c_mul(e0, e1, e2); /* e^{i phi2} */
+    r->cphi[1] = e2[0];
+    r->sphi[1] = e2[1];
+    c_mul(e2, e3, e2); /* e^{i phi3} */
+    r->cphi[2] = e2[0];
+    r->sphi[2] = e2[1];
+    if (angles) {
+        /* ik_virtual's angles */
+        const double psi = atan2(spsi, cpsi), beta = atan2(wy, wx);
+        r->theta[0] = wrap_pi(atan2(x[1], x[0]) - atan2(rho * spsi, l[0] + rho * cpsi));
+        r->theta[1] = wrap_pi(psi - beta);
+        r->phi[0] = r->theta[0];
+        r->phi[1] = r->phi[0] + r->theta[1];
+        r->phi[2] = r->phi[1] + theta3;
+    } else {
+        r->theta[0] = r->theta[1] = NAN;
+        r->phi[0] = r->phi[1] = r->phi[2] = NAN;
+    }
+    r->theta[2] = theta3;
     for (i = 0; i < 3; i++) {
-        r->cphi[i] = cos(r->phi[i]);
-        r->sphi[i] = sin(r->phi[i]);
         ex[i] = l[i] * r->cphi[i];
         ey[i] = l[i] * r->sphi[i];
     }
@@ -195,21 +263,24 @@ int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
     J1[0] = J2[0] - ey[0];
     J1[1] = J2[1] + ex[0];
     det = J1[0] * J2[1] - J2[0] * J1[1];
-    r->Jinv[0] = J2[1] / det;
-    r->Jinv[1] = -J2[0] / det;
-    r->Jinv[2] = -J1[1] / det;
-    r->Jinv[3] = J1[0] / det;
+    {
+        const double idet = 1.0 / det;
+        r->Jinv[0] = J2[1] * idet;
+        r->Jinv[1] = -J2[0] * idet;
+        r->Jinv[2] = -J1[1] * idet;
+        r->Jinv[3] = J1[0] * idet;
+    }
     r->f[0] = -(r->Jinv[0] * J3[0] + r->Jinv[1] * J3[1]);
     r->f[1] = -(r->Jinv[2] * J3[0] + r->Jinv[3] * J3[1]);
     r->v0[0] = r->Jinv[0] * r->xd[0] + r->Jinv[1] * r->xd[1];
     r->v0[1] = r->Jinv[2] * r->xd[0] + r->Jinv[3] * r->xd[1];
 
-    r->s2 = sin(r->theta[1]);
-    r->c2 = cos(r->theta[1]);
-    r->s3 = sin(theta3);
-    r->c3 = cos(theta3);
-    r->s23 = sin(r->theta[1] + theta3);
-    r->c23 = cos(r->theta[1] + theta3);
+    r->c2 = e1[0];
+    r->s2 = e1[1];
+    r->s3 = s3;
+    r->c3 = c3;
+    r->c23 = e23[0];
+    r->s23 = e23[1];
     r->D = arm_inertia_eval(k, r->c2, r->c3, r->c23);
     {
         const double fv[3] = {r->f[0], r->f[1], 1.0};
@@ -223,6 +294,13 @@ int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
     f3 = fabs(r->sin_psi);
     r->feasible = f3 >= c->sing_min && fabs(r->a1) >= c->a1_min;
     return r->feasible;
+}
+
+int task_row_eval(const task_ctx *c, double t, double theta3, task_row *r)
+{
+    task_at a;
+    task_at_eval(c, t, &a);
+    return task_row_eval_at(c, &a, theta3, cos(theta3), sin(theta3), 1, r);
 }
 
 void task_state_eval(const task_ctx *c, const task_row *r, double w3,

@@ -1323,6 +1323,78 @@ END_TEST
 
 /* crc32c (SSE4.2 where the CPU has it) equals the portable code on random
  * buffers, lengths and alignments, and gives the standard check value. */
+/* The solver's rows (task_row_eval_at without the angles, the path's
+ * point and theta3's cosine and sine given) against task_row_eval (which
+ * jdt_resolve and the trace use): the same bits in every field but the
+ * angles; their cosines and sines (from the IK without trig) within
+ * rounding of the trig functions of task_row_eval's angles; and
+ * kern_states bit for bit task_state_eval + criterion_quad, at random
+ * robots, times, theta3 and dtheta3, in both criteria. */
+START_TEST(rows_without_trig_match)
+{
+    jdt_problem p;
+    int r, rows = 0, n = rounds(4000);
+    double worst = 0.0;
+    ck_assert_int_eq(jdt_problem_preset(&p, "paper", NULL), JDT_OK);
+    for (r = 0; r < n; r++) {
+        task_ctx c;
+        task_at a;
+        task_row A, B;
+        const double t = urand(0.0, 1.2 * p.path.duration);
+        const double th = urand(-3.5, 3.5);
+        double w3[24], a0[24], q0[24], q1[24];
+        int i, j, fa, fb, crit;
+        p.robot.length[0] = urand(0.5, 1.5);
+        p.robot.length[1] = urand(0.3, 1.2);
+        p.robot.length[2] = urand(0.2, 0.8);
+        p.robot.mass[0] = urand(2, 15);
+        p.robot.mass[1] = urand(2, 12);
+        p.robot.mass[2] = urand(1, 8);
+        p.elbow = urand(0, 1) < 0.5 ? 1 : -1;
+        task_ctx_init(&c, &p);
+        memset(&A, 0, sizeof A);
+        memset(&B, 0, sizeof B);
+        task_at_eval(&c, t, &a);
+        fa = task_row_eval_at(&c, &a, th, cos(th), sin(th), 0, &A);
+        fb = task_row_eval(&c, t, th, &B);
+        ck_assert_int_eq(fa, fb);
+        ck_assert_int_eq(A.ik, B.ik);
+        if (!B.ik)
+            continue;
+        rows++;
+        ck_assert(isnan(A.theta[0]) && isnan(A.phi[0]));
+        /* every field but the angles, bit for bit */
+        memcpy(A.theta, B.theta, sizeof A.theta);
+        memcpy(A.phi, B.phi, sizeof A.phi);
+        ck_assert_msg(memcmp(&A, &B, sizeof A) == 0, "round %d: rows differ", r);
+        for (i = 0; i < 3; i++) {
+            const double e = fmax(fabs(B.cphi[i] - cos(B.phi[i])), fabs(B.sphi[i] - sin(B.phi[i])));
+            worst = fmax(worst, e);
+        }
+        worst = fmax(worst, fmax(fabs(B.c2 - cos(B.theta[1])), fabs(B.s2 - sin(B.theta[1]))));
+        worst = fmax(worst, fmax(fabs(B.c23 - cos(B.theta[1] + th)),
+                                 fabs(B.s23 - sin(B.theta[1] + th))));
+        for (j = 0; j < 24; j++)
+            w3[j] = urand(-6.0, 6.0);
+        for (crit = 0; crit < 2; crit++) {
+            const int cr = crit ? JDT_CRITERION_P2 : JDT_CRITERION_P1;
+            kern_states(&c, &B, cr, w3, 24, a0, q0, q1);
+            for (j = 0; j < 24; j++) {
+                task_state st;
+                double q[3];
+                task_state_eval(&c, &B, w3[j], &st);
+                criterion_quad(cr, &B, &st, q);
+                ck_assert(memcmp(&a0[j], &st.a0, sizeof(double)) == 0);
+                ck_assert(memcmp(&q0[j], &q[0], sizeof(double)) == 0);
+                ck_assert(memcmp(&q1[j], &q[1], sizeof(double)) == 0);
+            }
+        }
+    }
+    ck_assert_int_gt(rows, n / 4);
+    ck_assert_msg(worst < 1e-14, "cosines and sines off by %g", worst);
+}
+END_TEST
+
 START_TEST(crc32c_same_everywhere)
 {
     static unsigned char buf[70000];
@@ -1359,6 +1431,7 @@ int main(void)
     tcase_add_test(tc, intervals_hold_every_inbox_control);
     tcase_add_test(tc, last_row_first_of_ties);
     tcase_add_test(tc, crc32c_same_everywhere);
+    tcase_add_test(tc, rows_without_trig_match);
     suite_add_tcase(s, tc);
     return test_run(s);
 }
