@@ -142,23 +142,61 @@ static inline void node_scan(const dp_ctx *c, const double *Vnext,
     }
 }
 
+/* The successor's dtheta3 of control u, node_cost's operations. */
+static inline double succ_w(const dp_ctx *c, const dp_node *n, int32_t u)
+{
+    const double tau3 = c->au->min + (double)u * c->hu;
+    const double alpha = control_alpha(tau3, n->a0, n->inv_a1);
+    double th2, w2;
+    step_state(n->th, n->w, alpha, c->dt, c->half_dt2, &th2, &w2);
+    return w2;
+}
+
+/* The first u in [0, nu - 1] whose successor's dtheta3 is >= x (up) or
+ * <= x (down), nu if none; w2 must be monotone in u, increasing (up) or
+ * decreasing (down), so that the test holds from some u on. */
+static int32_t first_where(const dp_ctx *c, const dp_node *n, double x, int up)
+{
+    int32_t a = 0, b = c->nu;
+    while (a < b) {
+        const int32_t m = a + (b - a) / 2;
+        const double w2 = succ_w(c, n, m);
+        if (up ? w2 >= x : w2 <= x)
+            b = m;
+        else
+            a = m + 1;
+    }
+    return a;
+}
+
 /* The controls [*lo, *hi] between the first and the last whose successor
  * dtheta3 (node_cost's operations) is within the terminal tolerance: every
  * other control's cost into the last stage is +inf (terminal_ok's first
  * test), so node_scan over them finds the same minimum and index.  Empty
- * (*lo > *hi) where none is. */
+ * (*lo = nu, *hi = -1) where none is.  Each of node_cost's operations is
+ * monotone (IEEE rounding is), so w2 is monotone in u, increasing where
+ * 1/a1 > 0: the controls form an interval whose ends two bisections find;
+ * where a0 or 1/a1 is not finite, one pass over every control. */
 static void terminal_span(const dp_ctx *c, const dp_node *n, int32_t *lo,
                           int32_t *hi)
 {
     int32_t u, a = c->nu, b = -1;
-    for (u = 0; u < c->nu; u++) {
-        const double tau3 = c->au->min + (double)u * c->hu;
-        const double alpha = control_alpha(tau3, n->a0, n->inv_a1);
-        double th2, w2;
-        step_state(n->th, n->w, alpha, c->dt, c->half_dt2, &th2, &w2);
-        if (fabs(w2) <= c->tol) {
-            a = u < a ? u : a;
-            b = u;
+    if (isfinite(n->a0) && isfinite(n->inv_a1) && n->inv_a1 != 0.0 && c->hu > 0.0) {
+        const int up = n->inv_a1 > 0.0;
+        /* increasing: from the first w2 >= -tol to the last w2 <= tol */
+        a = first_where(c, n, up ? -c->tol : c->tol, up);
+        b = first_where(c, n, up ? nextafter(c->tol, INFINITY) : nextafter(-c->tol, -INFINITY),
+                        up) - 1;
+        if (a > b) {
+            a = c->nu;
+            b = -1;
+        }
+    } else {
+        for (u = 0; u < c->nu; u++) {
+            if (fabs(succ_w(c, n, u)) <= c->tol) {
+                a = u < a ? u : a;
+                b = u;
+            }
         }
     }
     *lo = a;
