@@ -1145,7 +1145,7 @@ typedef struct runs_vec {
  * [lod, hid] (s holds their nodes' constants, rows_load), into *v. */
 TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
                        __mmask8 valid, __m512d lod, __m512d hid, runs_vec *v,
-                       int nearest)
+                       int nearest, int own)
 {
     const bcast *c = &s->c;
     const __m512d one = s->one, inf = s->inf;
@@ -1184,6 +1184,38 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
         _mm512_max_pd(_mm512_min_pd(xw0, xw1), _mm512_min_pd(xt0, xt1)), eps));
     const __m512d ihi = rfloor(_mm512_sub_pd(
         _mm512_min_pd(_mm512_max_pd(xw0, xw1), _mm512_max_pd(xt0, xt1)), eps));
+    if (own) {
+        /* the node's interval from the positions (R->lo NULL; in place of
+         * rows_interval): every in-box control's positions lie in [0, n - 1]
+         * up to far less than eps, so its control lies within eps of the
+         * controls where the real positions do, and a control more each
+         * side; lanes where eps is not under 1/4 control, or a position
+         * or q0 + q1 + q2 is not finite (kern_intervals' kind 2), every
+         * control, scanned with the box test (the reference's result) */
+        const __m512d top = s->top;
+        const __m512d olo = _mm512_max_pd(
+            _mm512_sub_pd(rfloor(_mm512_sub_pd(
+                              _mm512_max_pd(_mm512_min_pd(xw0, xw1), _mm512_min_pd(xt0, xt1)), eps)),
+                          one),
+            s->zero);
+        const __m512d ohi = _mm512_min_pd(
+            _mm512_add_pd(rceil(_mm512_add_pd(
+                              _mm512_min_pd(_mm512_max_pd(xw0, xw1), _mm512_max_pd(xt0, xt1)), eps)),
+                          one),
+            top);
+        const __m512d qs = _mm512_add_pd(_mm512_add_pd(c->q0, c->q1), c->q2);
+        const __mmask8 fine = (__mmask8)(
+            _mm512_cmp_pd_mask(eps, _mm512_set1_pd(0.25), _CMP_LT_OQ) &
+            _mm512_cmp_pd_mask(_mm512_sub_pd(Aw, Aw), s->zero, _CMP_EQ_OQ) &
+            _mm512_cmp_pd_mask(_mm512_sub_pd(At, At), s->zero, _CMP_EQ_OQ) &
+            _mm512_cmp_pd_mask(_mm512_sub_pd(qs, qs), s->zero, _CMP_EQ_OQ));
+        /* no control in the box: [0, -1] */
+        const __mmask8 none = _mm512_mask_cmp_pd_mask(fine, olo, ohi, _CMP_GT_OQ);
+        lod = _mm512_mask_mov_pd(s->zero, fine & ~none, olo);
+        hid = _mm512_mask_mov_pd(_mm512_mask_mov_pd(top, none, _mm512_set1_pd(-1.0)),
+                                 fine & ~none, ohi);
+        valid &= fine;
+    }
     /* P's vertex: alpha av, control uv (real) and ru (nearest); over
      * controls x, dt P = dv + dc (x - uv)^2 */
     const __m512d av = _mm512_mul_pd(_mm512_sub_pd(s->zero, c->q1),
@@ -1489,7 +1521,7 @@ TGT INL void runs_bound(const kern_grid *K, const scan *s, const runs_row *rr,
                         __m512d *h2, __m512d *ub, int nearest)
 {
     runs_vec v;
-    runs_prep(K, s, rr, valid, lod, hid, &v, nearest);
+    runs_prep(K, s, rr, valid, lod, hid, &v, nearest, 0);
     runs_walk(K, s, rr, &v, l2, h2, ub, nearest);
 }
 
@@ -1649,16 +1681,22 @@ TGT INL __mmask8 rows_valid(const kern_rows *R, int32_t t0)
         _mm512_set1_epi32(1));
 }
 
-/* Nodes t0..t0+7 of R into the scan's per-lane state; [lo, hi] as
- * doubles. */
-TGT INL void rows_load(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d th,
-                       scan *s, __m512d *lod, __m512d *hid)
+/* Nodes t0..t0+7 of R into the scan's per-lane state. */
+TGT INL void rows_load_nodes(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d th,
+                             scan *s)
 {
     s->c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
     s->c.thw = _mm512_add_pd(th, _mm512_mul_pd(s->c.w, s->c.dt));
     s->c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
     s->c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
     s->c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
+}
+
+/* The same, and their [lo, hi] as doubles. */
+TGT INL void rows_load(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d th,
+                       scan *s, __m512d *lod, __m512d *hid)
+{
+    rows_load_nodes(R, t0, valid, th, s);
     if (R->lo) {
         *lod = _mm512_cvtepi32_pd(
             _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(valid, R->lo + t0)));
@@ -1685,8 +1723,14 @@ TGT INL void runs_rows(const kern_grid *K, scan *s, const kern_rows *R,
         for (t0 = c0; t0 < c1; t0 += 8) {
             const __mmask8 valid = rows_valid(R, t0);
             __m512d lod, hid;
-            rows_load(R, t0, valid, th, s, &lod, &hid);
-            runs_prep(K, s, rr, valid, lod, hid, &rv[(t0 - c0) / 8], nearest);
+            if (R->lo) {
+                rows_load(R, t0, valid, th, s, &lod, &hid);
+                runs_prep(K, s, rr, valid, lod, hid, &rv[(t0 - c0) / 8], nearest, 0);
+            } else {
+                /* the intervals from the run search's positions */
+                rows_load_nodes(R, t0, valid, th, s);
+                runs_prep(K, s, rr, valid, s->zero, s->zero, &rv[(t0 - c0) / 8], nearest, 1);
+            }
             KP_N(vectors, 1);
             KP_N(vectors_runs, 1);
             KP_N(lanes, __builtin_popcount(valid));
