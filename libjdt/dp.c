@@ -410,7 +410,7 @@ static void row_node(const dp_ctx *c, const dp_scratch *sc, int32_t j,
  * intervals in one pass (kern_intervals, node_interval's operations),
  * degenerate nodes by the reference loop. */
 static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
-                      const dp_node *n0, double *V, int16_t *ctrl)
+                      const dp_node *n0, double *V, int16_t *ctrl, double *rmin)
 {
     kern_rows R;
     int32_t j;
@@ -427,12 +427,15 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.kind = sc->kind;
     R.n = c->nw;
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
+    R.vmin = NULL;
     if (c->kg.isa == KERN_ISA_AVX512 && kern_row_ok(&R)) {
         /* the AVX-512 kernel takes each node's interval itself, with
          * kern_intervals' operations, and gives a node of its kind 0 +inf
          * and -1 and one of its kind 2 every control (kernel_avx512.c
          * rows_interval): every node as kind 1 */
         R.lo = R.hi = R.kind = NULL;
+        /* the kernel writes V itself: the row's least with it */
+        R.vmin = rmin;
     } else {
         kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
     }
@@ -475,7 +478,7 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
  * Returns 1 if the row's state is feasible. */
 static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
                   const double *Vnext, double *V, int16_t *ctrl,
-                  const dp_scratch *sc)
+                  const dp_scratch *sc, double *rmin)
 {
     const jdt_problem *p = c->p;
     const int32_t N = p->grid.stages;
@@ -491,6 +494,7 @@ static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
             V[j] = INFINITY;
             ctrl[j] = -1;
         }
+        *rmin = INFINITY;
         return 0;
     }
     n.inv_a1 = 1.0 / r.a1;
@@ -525,7 +529,7 @@ static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
             return 1;
         }
         if (c->rows) {
-            rows_scan(c, Vnext, sc, &n, V, ctrl);
+            rows_scan(c, Vnext, sc, &n, V, ctrl, rmin);
             return 1;
         }
         if (c->prune) {
@@ -1122,11 +1126,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
 #else
                 const dp_scratch *mine = &sc[0];
 #endif
-                nfeas += dp_row(&c, k, &at, i, Vnext, Vcur + off, slab + off, mine);
+                double rmin = NAN; /* dp_row may know the row's least */
+                nfeas += dp_row(&c, k, &at, i, Vnext, Vcur + off, slab + off, mine, &rmin);
                 if (c.kg.vlow) {
                     /* the stage's minimum, and the row's (kg.RM), from
                      * the row while it is hot */
-                    const double r = kern_min(&c.kg, Vcur + off, c.nw);
+                    const double r = isnan(rmin) ? kern_min(&c.kg, Vcur + off, c.nw) : rmin;
                     vmin = r < vmin ? r : vmin;
                     if (c.rm_on)
                         c.rowmin[i] = r;

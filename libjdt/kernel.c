@@ -404,4 +404,6 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
         nd.q[1] = R->q1[t];
         arg[t] = kern_scan(K, V, &nd, R->lo[t], R->hi[t], out, &best[t]);
     }
+    if (R->vmin)
+        *R->vmin = kern_min(K, best, R->n);
 }

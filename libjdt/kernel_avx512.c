@@ -1833,6 +1833,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         }
     }
     KP_NOW(kps0);
+    __m512d rmin = s.inf;
     for (t0 = 0; t0 < R->n; t0 += 8) {
         const __mmask8 valid = rows_valid(R, t0);
         const __m512d l2 = _mm512_loadu_pd(wl + t0), h2 = _mm512_loadu_pd(wh + t0);
@@ -1907,9 +1908,14 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         }
     store:
         _mm512_mask_storeu_pd(best + t0, valid, vmin);
+        /* the row's least (kern_min's: a NaN, none expected, is passed over) */
+        rmin = _mm512_mask_mov_pd(rmin, (__mmask8)(valid & _mm512_cmp_pd_mask(vmin, rmin, _CMP_LT_OQ)),
+                                  vmin);
         _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,
                                  _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));
     }
+    if (R->vmin)
+        *R->vmin = _mm512_reduce_min_pd(rmin);
     {
         KP_NOW(kpr1);
         KP_T(scan, kps0, kpr1);

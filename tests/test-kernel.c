@@ -541,6 +541,7 @@ static void rows_rounds(int nround, int edges)
         int32_t lo[NMAX], hi[NMAX], arg[NMAX], kind[NMAX], n, t, u;
         int isa, band;
         double hu, V_A = 0.0;
+        memset(&R, 0, sizeof R);
         memset(&K, 0, sizeof K);
         K.interp = edges == 2 || (edges ? round / 3 : round / 2) % 2 ? JDT_INTERP_BILINEAR
                                                                     : JDT_INTERP_NEAREST;
@@ -724,14 +725,21 @@ static void rows_rounds(int nround, int edges)
                     int32_t arg2[NMAX];
                     R2.lo = R2.hi = R2.kind = NULL;
                     R2.work = work2;
-                    double bb;
+                    double bb, vm = -7.0, vr = INFINITY;
                     int32_t b;
+                    /* and the row's least cost (R->vmin), as kern_min */
+                    R2.vmin = &vm;
                     kern_rows_scan(&K, V, &R2, best2, arg2, out);
                     t = row_disagrees(&K, V, &R, lo, hi, best2, arg2, &b, &bb);
                     if (t >= 0)
                         ck_abort_msg("round %d band %d node %d of %d, own intervals: "
                                      "index %d cost %.17g, rule %d %.17g",
                                      round, band, t, n, arg2[t], best2[t], b, bb);
+                    for (t = 0; t < n; t++)
+                        vr = best2[t] < vr ? best2[t] : vr;
+                    ck_assert_msg(vm == vr || (isinf(vm) && isinf(vr)),
+                                  "round %d band %d: the row's least %.17g, of its nodes %.17g",
+                                  round, band, vm, vr);
                     own += n;
                 }
                 if (isa == 1 && band == 2) {
@@ -906,6 +914,7 @@ START_TEST(runs_corner_nodes)
         kern_grid K;
         kern_rows R;
         kern_node nd;
+        memset(&R, 0, sizeof R);
         /* P all but flat (V decides), its vertex at control 20 (alpha -5),
          * away from control 40: the first cost, at the vertex, must not
          * find the corner node by itself */
@@ -995,6 +1004,7 @@ START_TEST(runs_row_minima)
         kern_rows R;
         double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[3 * (NMAX + 7)];
         int32_t lo[NMAX], hi[NMAX], arg[NMAX], n, t, u, pass;
+        memset(&R, 0, sizeof R);
         memset(&K, 0, sizeof K);
         K.interp = trial % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
         set_box(&K, -8.0, -8.0 + 0.5 * (NTH - 1), 2.0, -16.0, 16.0, 1.0);
@@ -1210,6 +1220,7 @@ START_TEST(intervals_hold_every_inbox_control)
         double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], hu;
         int32_t lo[NMAX], hi[NMAX], kind[NMAX], n, t, u;
         int bad_row;
+        memset(&R, 0, sizeof R);
         memset(&K, 0, sizeof K);
         K.thmin = -1.0;
         K.thmax = 1.0;
