@@ -46,6 +46,11 @@ void jdt_solve_options_init(jdt_solve_options *o)
 }
 
 #define DP_BLOCK 4 /* block-min table: DP_BLOCK x DP_BLOCK nodes a cell */
+/* Rows a thread takes at a time in a stage, at most: runs of neighbouring
+ * rows read neighbouring rows of V_{k+1} (the paper preset on two
+ * threads: 6.15 s with 8, 5.94 s with 128, medians of four, A/B; the bytes
+ * do not depend on it); at least four runs a thread a stage */
+#define DP_CHUNK 128
 
 typedef struct dp_ctx {
     const jdt_problem *p;
@@ -1104,6 +1109,10 @@ int jdt_solve(const jdt_problem *p, const char *path,
         jdt_error werr;
         task_at at; /* the path's point at t_k, shared by the rows */
         int32_t i;
+        const int chunk = c.nth / (4 * threads) < 1 ? 1
+                          : c.nth / (4 * threads) > DP_CHUNK ? DP_CHUNK
+                                                             : (int)(c.nth / (4 * threads));
+        (void)chunk; /* without OpenMP */
         if (!slab)
             goto out;
         task_at_eval(&c.task, p->path.duration * (double)k / (double)(N - 1), &at);
@@ -1117,7 +1126,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             if (pending)
                 wrc = pf_stage_end(w, k + 1, &werr);
 #ifdef JDT_HAVE_OPENMP
-#pragma omp for schedule(dynamic, 8) reduction(+ : nfeas) reduction(min : vmin)
+#pragma omp for schedule(dynamic, chunk) reduction(+ : nfeas) reduction(min : vmin)
 #endif
             for (i = 0; i < c.nth; i++) {
                 const size_t off = (size_t)i * (size_t)c.nw;
