@@ -279,7 +279,9 @@ typedef struct kern_rows {
     double *work; /* the AVX-512 kernel's: 3 (n + 7) doubles; it leaves
                      each node's surviving controls [l2, h2] and a cost
                      that every control outside them exceeds */
-    double *vmin; /* or NULL: the least best[t] of the row (kern_min's) */
+    double *vmin; /* or NULL: the least best[t] of the row (kern_min's)
+                     where kind is NULL (every node scanned); NaN where
+                     kind is set (the caller writes the other nodes) */
 } kern_rows;
 /* kern_scan of each node of R over [lo[t], hi[t]], into best[t], arg[t]:
  * the same minimum and lowest index as the reference loop.  Every node

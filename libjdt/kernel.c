@@ -405,5 +405,5 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
         arg[t] = kern_scan(K, V, &nd, R->lo[t], R->hi[t], out, &best[t]);
     }
     if (R->vmin)
-        *R->vmin = kern_min(K, best, R->n);
+        *R->vmin = R->kind ? NAN : kern_min(K, best, R->n);
 }

@@ -1915,7 +1915,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
                                  _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));
     }
     if (R->vmin)
-        *R->vmin = _mm512_reduce_min_pd(rmin);
+        *R->vmin = R->kind ? NAN : _mm512_reduce_min_pd(rmin);
     {
         KP_NOW(kpr1);
         KP_T(scan, kps0, kpr1);

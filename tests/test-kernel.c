@@ -715,7 +715,25 @@ static void rows_rounds(int nround, int edges)
                     best[t] = -7.0;
                     arg[t] = -7;
                 }
-                kern_rows_scan(&K, V, &R, best, arg, out);
+                {
+                    /* the row's least cost (R->vmin, both ISAs): its
+                     * nodes' least where every node is scanned, NaN
+                     * where some are marked not to be */
+                    double vm0 = -7.0, vr0 = INFINITY;
+                    R.vmin = &vm0;
+                    kern_rows_scan(&K, V, &R, best, arg, out);
+                    R.vmin = NULL;
+                    for (t = 0; t < n; t++)
+                        vr0 = best[t] < vr0 ? best[t] : vr0;
+                    if (R.kind)
+                        ck_assert_msg(isnan(vm0), "round %d band %d: vmin %g with kinds", round,
+                                      band, vm0);
+                    else
+                        ck_assert_msg(vm0 == vr0 || (isinf(vm0) && isinf(vr0)),
+                                      "round %d band %d isa %d: the row's least %.17g, of its "
+                                      "nodes %.17g",
+                                      round, band, isa, vm0, vr0);
+                }
                 if (isa == 1) {
                     /* the same row with the AVX-512 kernel's own
                      * intervals (R->lo NULL, every node scanned, as dp.c
@@ -1332,15 +1350,16 @@ START_TEST(intervals_hold_every_inbox_control)
 }
 END_TEST
 
-/* crc32c (SSE4.2 where the CPU has it) equals the portable code on random
- * buffers, lengths and alignments, and gives the standard check value. */
 /* The solver's rows (task_row_eval_at without the angles, the path's
  * point and theta3's cosine and sine given) against task_row_eval (which
- * jdt_resolve and the trace use): the same bits in every field but the
- * angles; their cosines and sines (from the IK without trig) within
- * rounding of the trig functions of task_row_eval's angles; and
- * kern_states bit for bit task_state_eval + criterion_quad, at random
- * robots, times, theta3 and dtheta3, in both criteria. */
+ * jdt_resolve and the trace use, and test-model checks against RNE): the
+ * same bits in every field but the angles (the two share their code: this
+ * checks that the angles and the cached inputs change nothing else);
+ * their cosines and sines (from the IK without trig) within rounding of
+ * the trig functions of task_row_eval's angles (independent of the
+ * code); and kern_states bit for bit task_state_eval + criterion_quad
+ * (both through task_quad), at random robots, times, theta3 and dtheta3,
+ * in both criteria. */
 START_TEST(rows_without_trig_match)
 {
     jdt_problem p;
@@ -1406,6 +1425,8 @@ START_TEST(rows_without_trig_match)
 }
 END_TEST
 
+/* crc32c (SSE4.2 where the CPU has it) equals the portable code on random
+ * buffers, lengths and alignments, and gives the standard check value. */
 START_TEST(crc32c_same_everywhere)
 {
     static unsigned char buf[70000];
