@@ -1907,12 +1907,19 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             }
         }
     store:
-        _mm512_mask_storeu_pd(best + t0, valid, vmin);
+        if (valid == 0xff) {
+            /* whole vectors with plain stores, which the caller's loads
+             * of them can forward from (masked stores cannot) */
+            _mm512_storeu_pd(best + t0, vmin);
+            _mm256_storeu_si256((__m256i *)(void *)(arg + t0), _mm512_cvttpd_epi32(vidx));
+        } else {
+            _mm512_mask_storeu_pd(best + t0, valid, vmin);
+            _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,
+                                     _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));
+        }
         /* the row's least (kern_min's: a NaN, none expected, is passed over) */
         rmin = _mm512_mask_mov_pd(rmin, (__mmask8)(valid & _mm512_cmp_pd_mask(vmin, rmin, _CMP_LT_OQ)),
                                   vmin);
-        _mm512_mask_storeu_epi32(arg + t0, (__mmask16)valid,
-                                 _mm512_castsi256_si512(_mm512_cvttpd_epi32(vidx)));
     }
     if (R->vmin)
         *R->vmin = R->kind ? NAN : _mm512_reduce_min_pd(rmin);
