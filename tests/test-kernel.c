@@ -1437,8 +1437,11 @@ START_TEST(crc32c_same_everywhere)
     for (i = 0; i < sizeof buf; i++)
         buf[i] = (unsigned char)(urand(0, 256));
     for (r = 0; r < 3000; r++) {
+        /* the last rounds: lengths about the three-way split (4096) */
+        static const size_t edge[8] = {4095, 4096, 4097, 4103, 4104, 4119, 65536, 69000};
         const size_t off = (size_t)urand(0, 16);
-        const size_t len = (size_t)urand(0, r < 2900 ? 64 : 69000);
+        const size_t len = r >= 2992 ? edge[r - 2992] - (r == 2999 ? 16 : 0)
+                                     : (size_t)urand(0, r < 2900 ? 64 : 69000);
         const uint32_t seed = (uint32_t)urand(0, 4294967295.0);
         ck_assert_uint_eq(crc32c(seed, buf + off, len),
                           crc32c_portable(seed, buf + off, len));
