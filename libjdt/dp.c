@@ -110,6 +110,7 @@ typedef struct dp_scratch {
     kern_node *nodes;
     int32_t *lo, *hi, *idx, *arg, *kind;
     double *best, *work;
+    double *rwork; /* KERN_RWORK doubles (c->rows) */
     uint32_t *mask;
 } dp_scratch;
 
@@ -433,6 +434,7 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.n = c->nw;
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
     R.vmin = NULL;
+    R.rwork = sc->rwork;
     if (c->kg.isa == KERN_ISA_AVX512 && kern_row_ok(&R)) {
         /* the AVX-512 kernel takes each node's interval itself, with
          * kern_intervals' operations, and gives a node of its kind 0 +inf
@@ -777,6 +779,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     dp_ctx c;
     pf_writer *w = NULL;
     double *Vnext = NULL, *Vcur = NULL, *tau = NULL, *wnode = NULL, *thcs = NULL;
+    double *rwork = NULL;
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
@@ -957,12 +960,14 @@ int jdt_solve(const jdt_problem *p, const char *path,
     bper = (bper + 63u) / 64u * 64u; /* blocks a multiple of 64 bytes apart */
     if (c.prune || c.rows)
         batch = malloc((size_t)threads * bper);
+    if (c.rows)
+        rwork = malloc((size_t)threads * KERN_RWORK * sizeof *rwork);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
                    ((c.prune || c.band) && !c.win) || (c.cells && !c.cmin) ||
                    (rbytes && !c.rowmin))) ||
         !feas ||
         !tau || !wnode || !thcs || (c.band && !c.bandtmp) ||
-        !sc || !scratch || ((c.prune || c.rows) && !batch)) {
+        !sc || !scratch || ((c.prune || c.rows) && !batch) || (c.rows && !rwork)) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values and the "
                      "solver's tables",
@@ -993,6 +998,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             sc[t].q0 = b + c.nwp;
             sc[t].q1 = b + 2 * (size_t)c.nwp;
             sc[t].cost = b + 3 * (size_t)c.nwp;
+            sc[t].rwork = rwork ? rwork + (size_t)t * KERN_RWORK : NULL;
             if (c.prune || c.rows) {
                 unsigned char *q = batch + (size_t)t * bper;
                 const size_t nw = (size_t)c.nwp;
@@ -1240,5 +1246,6 @@ out:
     free(scratch);
     free(c.bandtmp);
     free(batch);
+    free(rwork);
     return rc;
 }

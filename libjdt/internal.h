@@ -227,6 +227,9 @@ typedef struct kern_grid {
  * KERN_RUNS_MAX runs (6 to spare).  dp.c samples rows with it to choose
  * the bounds. */
 #define KERN_RUNS_MAX 64
+/* kern_rows.rwork's doubles: 4 lane groups of KERN_RUNS_MAX runs of 32
+ * doubles, and 8 to align them to 64 bytes */
+#define KERN_RWORK (4 * KERN_RUNS_MAX * 32 + 8)
 static inline int kern_runs_take(double b, int32_t nu)
 {
     return b <= 0.5 && (double)(nu + 1) * b + 6.0 <= (double)KERN_RUNS_MAX;
@@ -279,6 +282,9 @@ typedef struct kern_rows {
     double *work; /* the AVX-512 kernel's: 3 (n + 7) doubles; it leaves
                      each node's surviving controls [l2, h2] and a cost
                      that every control outside them exceeds */
+    /* or NULL: KERN_RWORK doubles of scratch for the AVX-512 run
+     * search (nearest: a few lane groups' runs, walked before their rests) */
+    double *rwork;
     double *vmin; /* or NULL: the least best[t] of the row (kern_min's)
                      where kind is NULL (every node scanned); NaN where
                      kind is set (the caller writes the other nodes) */

@@ -1311,9 +1311,19 @@ TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
 /* rows_bound's [l2, h2] by the run search for the lane group that
  * runs_prep left in *v (s holds its nodes' constants), and the cost *ub
  * that every control outside them exceeds. */
-TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
-                       const runs_vec *v, __m512d *l2, __m512d *h2, __m512d *ub,
-                       int nearest)
+/* What pass 1 leaves for the rest (runs_walk_x with phase 1 and 2). */
+typedef struct runs_p1 {
+    __m512d Lmin, mfs, mcb;
+    __mmask8 act;
+    int32_t it;
+} runs_p1;
+
+/* runs_walk in phases (nearest): phase 0 both passes; 1 pass 1 alone,
+ * into *st and runx; 2 the rest from them (the walks of a few lane groups
+ * first, then their rests, which then overlap) */
+TGT INL void runs_walk_x(const kern_grid *K, const scan *s, const runs_row *rr,
+                         const runs_vec *v, __m512d *l2, __m512d *h2, __m512d *ub,
+                         int nearest, int phase, runs_p1 *st, runs_run *runx)
 {
     const __m512d one = s->one, inf = s->inf, ninf = _mm512_set1_pd(-INFINITY);
     const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
@@ -1336,11 +1346,19 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
     __mmask8 act = ok, lastw = 0;
     int32_t it, r, cap;
     /* the runs' bounds, V and ranges, kept for the second pass */
-    runs_run run[KERN_RUNS_MAX];
+    runs_run run_own[KERN_RUNS_MAX];
+    runs_run *const run = phase ? runx : run_own;
     /* bilinear: each run's cell indices (unclamped) and its tiny lanes */
     runs_cell cell[KERN_RUNS_MAX];
     cap = ok ? rr->cap : 0;
     KP_NOW(kp1);
+    if (phase == 2) {
+        Lmin = st->Lmin;
+        mfs = st->mfs;
+        mcb = st->mcb;
+        act = st->act;
+        cap = 0;
+    }
     /* pass 1: the runs in increasing control order, and the least bound */
     for (it = 0; act && it < cap; it++) {
         KP_N(lane_steps, __builtin_popcount(act));
@@ -1401,8 +1419,24 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
         fs = fa;
         act = _mm512_mask_cmp_pd_mask(act, e, x1, _CMP_LT_OQ);
     }
+    if (phase == 1) {
+        st->Lmin = Lmin;
+        st->mfs = mfs;
+        st->mcb = mcb;
+        st->act = act;
+        st->it = it;
+        {
+            KP_NOW(kpw);
+            KP_T(walk, kp1, kpw);
+        }
+        return;
+    }
+    if (phase == 2)
+        it = st->it;
     KP_NOW(kp2);
-    KP_T(walk, kp1, kp2);
+    if (phase == 0) {
+        KP_T(walk, kp1, kp2);
+    }
     KP_N(steps, it);
     /* P's vertex clamped into the controls of the run of the least bound */
     xm = _mm512_min_pd(_mm512_max_pd(ru, mfs), mcb);
@@ -1513,6 +1547,13 @@ TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
         KP_N(reach_lanes, __builtin_popcount(g2));
     }
 #endif
+}
+
+TGT INL void runs_walk(const kern_grid *K, const scan *s, const runs_row *rr,
+                       const runs_vec *v, __m512d *l2, __m512d *h2, __m512d *ub,
+                       int nearest)
+{
+    runs_walk_x(K, s, rr, v, l2, h2, ub, nearest, 0, NULL, NULL);
 }
 
 /* The run search for one lane group: runs_prep, then runs_walk. */
@@ -1711,6 +1752,7 @@ TGT INL void rows_load(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d t
  * kern_rows_avx512's first pass): RUNS_CHUNK groups' set-ups at a time,
  * then their walks. */
 #define RUNS_CHUNK 16
+#define RUNS_POSTS 4
 TGT INL void runs_rows(const kern_grid *K, scan *s, const kern_rows *R,
                        const runs_row *rr, __m512d th, double *wl, double *wh,
                        double *wu, int nearest)
@@ -1740,6 +1782,34 @@ TGT INL void runs_rows(const kern_grid *K, scan *s, const kern_rows *R,
             KP_NOW(kp1);
             KP_T(prep, kp0, kp1);
         }
+        if (nearest && R->rwork) {
+            /* RUNS_POSTS groups' walks, then their rests (independent,
+             * so that the rests' latencies, an exact cost and a square
+             * root, overlap): their runs in R->rwork, 64-byte aligned */
+            runs_run(*const runb)[KERN_RUNS_MAX] =
+                (runs_run(*)[KERN_RUNS_MAX])(void *)(((uintptr_t)R->rwork + 63u) & ~(uintptr_t)63u);
+            runs_p1 st[RUNS_POSTS];
+            int32_t g0, g;
+            for (g0 = c0; g0 < c1; g0 += 8 * RUNS_POSTS) {
+                const int32_t g1 = c1 - g0 > 8 * RUNS_POSTS ? g0 + 8 * RUNS_POSTS : c1;
+                for (t0 = g0, g = 0; t0 < g1; t0 += 8, g++) {
+                    const __mmask8 valid = rows_valid(R, t0);
+                    rows_load_nodes(R, t0, valid, th, s);
+                    runs_walk_x(K, s, rr, &rv[(t0 - c0) / 8], NULL, NULL, NULL, 1, 1, &st[g],
+                                runb[g]);
+                }
+                for (t0 = g0, g = 0; t0 < g1; t0 += 8, g++) {
+                    const __mmask8 valid = rows_valid(R, t0);
+                    __m512d l2, h2, ub;
+                    rows_load_nodes(R, t0, valid, th, s);
+                    runs_walk_x(K, s, rr, &rv[(t0 - c0) / 8], &l2, &h2, &ub, 1, 2, &st[g],
+                                runb[g]);
+                    _mm512_storeu_pd(wl + t0, l2);
+                    _mm512_storeu_pd(wh + t0, h2);
+                    _mm512_storeu_pd(wu + t0, ub);
+                }
+            }
+        } else
         for (t0 = c0; t0 < c1; t0 += 8) {
             const __mmask8 valid = rows_valid(R, t0);
             __m512d lod, hid, l2, h2, ub;

@@ -39,6 +39,9 @@ static int rounds(int n)
     return e && *e ? n / 10 : n;
 }
 
+/* kern_rows.rwork for the rows that take it */
+static double test_rwork[KERN_RWORK];
+
 static double blend(double a, double b, double fr)
 {
     if (fr <= 0.0)
@@ -542,6 +545,8 @@ static void rows_rounds(int nround, int edges)
         int isa, band;
         double hu, V_A = 0.0;
         memset(&R, 0, sizeof R);
+        /* odd rounds: the run search's scratch, walks before their rests */
+        R.rwork = (round & 1) ? test_rwork : NULL;
         memset(&K, 0, sizeof K);
         K.interp = edges == 2 || (edges ? round / 3 : round / 2) % 2 ? JDT_INTERP_BILINEAR
                                                                     : JDT_INTERP_NEAREST;
@@ -933,6 +938,8 @@ START_TEST(runs_corner_nodes)
         kern_rows R;
         kern_node nd;
         memset(&R, 0, sizeof R);
+        /* odd rounds: the run search's scratch, walks before their rests */
+        R.rwork = (trial & 1) ? test_rwork : NULL;
         /* P all but flat (V decides), its vertex at control 20 (alpha -5),
          * away from control 40: the first cost, at the vertex, must not
          * find the corner node by itself */
@@ -1023,6 +1030,8 @@ START_TEST(runs_row_minima)
         double w[NMAX], a0[NMAX], q0[NMAX], q1[NMAX], best[NMAX], work[3 * (NMAX + 7)];
         int32_t lo[NMAX], hi[NMAX], arg[NMAX], n, t, u, pass;
         memset(&R, 0, sizeof R);
+        /* odd rounds: the run search's scratch, walks before their rests */
+        R.rwork = (trial & 1) ? test_rwork : NULL;
         memset(&K, 0, sizeof K);
         K.interp = trial % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
         set_box(&K, -8.0, -8.0 + 0.5 * (NTH - 1), 2.0, -16.0, 16.0, 1.0);
