@@ -1115,9 +1115,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
         jdt_error werr;
         task_at at; /* the path's point at t_k, shared by the rows */
         int32_t i;
-        const int chunk = c.nth / (4 * threads) < 1 ? 1
-                          : c.nth / (4 * threads) > DP_CHUNK ? DP_CHUNK
-                                                             : (int)(c.nth / (4 * threads));
+        const int32_t share = c.nth / (4 * threads);
+        const int chunk = share < 1 ? 1 : share > DP_CHUNK ? DP_CHUNK : (int)share;
         (void)chunk; /* without OpenMP */
         if (!slab)
             goto out;

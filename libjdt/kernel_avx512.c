@@ -1812,8 +1812,8 @@ TGT INL void runs_rows(const kern_grid *K, scan *s, const kern_rows *R,
         } else
         for (t0 = c0; t0 < c1; t0 += 8) {
             const __mmask8 valid = rows_valid(R, t0);
-            __m512d lod, hid, l2, h2, ub;
-            rows_load(R, t0, valid, th, s, &lod, &hid);
+            __m512d l2, h2, ub;
+            rows_load_nodes(R, t0, valid, th, s);
             runs_walk(K, s, rr, &rv[(t0 - c0) / 8], &l2, &h2, &ub, nearest);
             _mm512_storeu_pd(wl + t0, l2);
             _mm512_storeu_pd(wh + t0, h2);
@@ -1914,7 +1914,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
         const __mmask8 one = (__mmask8)(valid & _mm512_cmp_pd_mask(l2, h2, _CMP_EQ_OQ) &
                                         _mm512_cmp_pd_mask(u, s.inf, _CMP_LT_OQ));
         const __mmask8 live = (__mmask8)(valid & ~one & _mm512_cmp_pd_mask(l2, h2, _CMP_LE_OQ));
-        __m512d lod, hid, vmin = _mm512_mask_mov_pd(s.inf, one, u),
+        __m512d vmin = _mm512_mask_mov_pd(s.inf, one, u),
                           vidx = _mm512_mask_mov_pd(_mm512_set1_pd(-1.0), one, l2);
         KP_N(lanes_one, __builtin_popcount(one));
         if (live) {
@@ -1939,7 +1939,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             const int32_t khi = (int32_t)_mm512_mask_reduce_max_pd(live, h2);
             __m512d P, x, y;
             __mmask8 boxed;
-            rows_load(R, t0, valid, th, &s, &lod, &hid);
+            rows_load_nodes(R, t0, valid, th, &s);
             {
                 /* lanes far apart (the run search leaves a few controls a
                  * lane): each lane its own controls */

@@ -33,27 +33,54 @@ static double wrap_pi(double a)
     return a;
 }
 
-/* Two-link IK of the virtual arm. Returns 1 if a solution exists. */
-static int ik_virtual(const double l[3], const double tip[2], double theta3,
-                      int elbow, double q[3], double *sin_psi)
+/* The virtual arm's elbow: the virtual link rho e^{i beta} = l2 + l3
+ * e^{i theta3} (wx + i wy) from theta3's cosine and sine, and the elbow
+ * angle psi's cosine and sine (sign elbow).  Returns 1 if the tip is in
+ * reach. */
+typedef struct ik_elbow {
+    double wx, wy, rho, cpsi, spsi;
+} ik_elbow;
+
+static int ik_elbow_eval(const double l[3], const double tip[2], double c3,
+                         double s3, int elbow, ik_elbow *e)
 {
-    const double wx = l[1] + l[2] * cos(theta3), wy = l[2] * sin(theta3);
+    const double wx = l[1] + l[2] * c3, wy = l[2] * s3;
     const double rho2 = wx * wx + wy * wy, rho = sqrt(rho2);
     const double r2 = tip[0] * tip[0] + tip[1] * tip[1];
-    double cpsi, spsi, psi, beta;
+    double cpsi;
+    e->wx = wx;
+    e->wy = wy;
+    e->rho = rho;
     if (!(rho > 0.0))
         return 0;
     cpsi = (r2 - l[0] * l[0] - rho2) / (2.0 * l[0] * rho);
     if (!(cpsi >= -1.0 && cpsi <= 1.0))
         return 0;
-    spsi = (double)elbow * sqrt(1.0 - cpsi * cpsi);
-    psi = atan2(spsi, cpsi);
-    beta = atan2(wy, wx);
+    e->cpsi = cpsi;
+    e->spsi = (double)elbow * sqrt(1.0 - cpsi * cpsi);
+    return 1;
+}
+
+/* The joint angles of an elbow (theta1 and theta2 in (-pi, pi]). */
+static void ik_angles(const double l[3], const double tip[2], const ik_elbow *e,
+                      double theta3, double q[3])
+{
+    const double psi = atan2(e->spsi, e->cpsi), beta = atan2(e->wy, e->wx);
     q[0] = wrap_pi(atan2(tip[1], tip[0]) -
-                   atan2(rho * spsi, l[0] + rho * cpsi));
+                   atan2(e->rho * e->spsi, l[0] + e->rho * e->cpsi));
     q[1] = wrap_pi(psi - beta);
     q[2] = theta3;
-    *sin_psi = spsi;
+}
+
+/* Two-link IK of the virtual arm. Returns 1 if a solution exists. */
+static int ik_virtual(const double l[3], const double tip[2], double theta3,
+                      int elbow, double q[3], double *sin_psi)
+{
+    ik_elbow e;
+    if (!ik_elbow_eval(l, tip, cos(theta3), sin(theta3), elbow, &e))
+        return 0;
+    ik_angles(l, tip, &e, theta3, q);
+    *sin_psi = e.spsi;
     return 1;
 }
 
@@ -182,14 +209,10 @@ int task_row_eval_at(const task_ctx *c, const task_at *a, double theta3,
     const double *l = c->arm.l;
     const arm_coef *k = &c->arm;
     const double *x = a->x;
-    /* the virtual link rho e^{i beta} = l2 + l3 e^{i theta3} and the
-     * virtual elbow psi: ik_virtual's operations */
-    const double wx = l[1] + l[2] * c3, wy = l[2] * s3;
-    const double rho2 = wx * wx + wy * wy, rho = sqrt(rho2);
-    const double r2 = x[0] * x[0] + x[1] * x[1];
-    double ex[3], ey[3], J1[2], J2[2], J3[2], det, f3, cpsi, spsi;
+    double ex[3], ey[3], J1[2], J2[2], J3[2], det, f3, rho, cpsi, spsi;
     double e0[2], e1[2], e2[2], ep[2], eb[2], e23[2];
     const double e3[2] = {c3, s3};
+    ik_elbow ik;
     int i;
 
     r->xd[0] = a->xd[0];
@@ -200,12 +223,11 @@ int task_row_eval_at(const task_ctx *c, const task_at *a, double theta3,
     r->feasible = 0;
     r->sin_psi = 0.0;
     r->a1 = 0.0;
-    if (!(rho > 0.0))
+    if (!ik_elbow_eval(l, x, c3, s3, c->elbow, &ik))
         return 0;
-    cpsi = (r2 - l[0] * l[0] - rho2) / (2.0 * l[0] * rho);
-    if (!(cpsi >= -1.0 && cpsi <= 1.0))
-        return 0;
-    spsi = (double)c->elbow * sqrt(1.0 - cpsi * cpsi);
+    rho = ik.rho;
+    cpsi = ik.cpsi;
+    spsi = ik.spsi;
     r->ik = 1;
     r->sin_psi = spsi;
     /* the links' directions as unit complex numbers, without trig:
@@ -214,8 +236,8 @@ int task_row_eval_at(const task_ctx *c, const task_at *a, double theta3,
     ep[1] = spsi;
     {
         const double irho = 1.0 / rho;
-        eb[0] = wx * irho;
-        eb[1] = -wy * irho; /* e^{-i beta} */
+        eb[0] = ik.wx * irho;
+        eb[1] = -ik.wy * irho; /* e^{-i beta} */
     }
     {
         const double X = l[0] + rho * cpsi, Y = rho * spsi, den = X * X + Y * Y;
@@ -240,10 +262,7 @@ int task_row_eval_at(const task_ctx *c, const task_at *a, double theta3,
     r->cphi[2] = e2[0];
     r->sphi[2] = e2[1];
     if (angles) {
-        /* ik_virtual's angles */
-        const double psi = atan2(spsi, cpsi), beta = atan2(wy, wx);
-        r->theta[0] = wrap_pi(atan2(x[1], x[0]) - atan2(rho * spsi, l[0] + rho * cpsi));
-        r->theta[1] = wrap_pi(psi - beta);
+        ik_angles(l, x, &ik, theta3, r->theta);
         r->phi[0] = r->theta[0];
         r->phi[1] = r->phi[0] + r->theta[1];
         r->phi[2] = r->phi[1] + theta3;
