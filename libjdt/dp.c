@@ -67,6 +67,7 @@ typedef struct dp_ctx {
                                        AVX-512 default) */
     int band;                       /* ... with the band-minimum bound */
     double *bandtmp;                /* kern_band's rows, nw + 16 a thread */
+    int sruns;                      /* the run search in scalar C (runs.c) */
     int bound;                      /* node_fast prunes with the block-min
                                        bound (the portable kernel); the
                                        AVX-512 kernel scans the in-box
@@ -563,6 +564,25 @@ static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
             }
             return 1;
         }
+        if (c->sruns) {
+            /* the run search in scalar C where it takes the row and the
+             * node, else node_fast */
+            kern_runs_row rr;
+            kern_runs_row_init(&c->kg, n.inv_a1, n.q[2], &rr);
+            if (rr.ok) {
+                for (j = 0; j < c->nw; j++) {
+                    double best, alo, ahi;
+                    int32_t arg, lo, hi;
+                    row_node(c, sc, j, &n);
+                    if (node_interval(c, Vnext, &n, &best, &arg, &lo, &hi, &alo, &ahi) &&
+                        !kern_runs_node(&c->kg, Vnext, &rr, &n, lo, hi, c->vmin, &best, &arg))
+                        node_fast(c, Vnext, &n, sc->cost, &best, &arg);
+                    V[j] = best;
+                    ctrl[j] = (int16_t)arg;
+                }
+                return 1;
+            }
+        }
         for (j = 0; j < c->nw; j++) {
             double best = INFINITY;
             int32_t arg = -1;
@@ -752,11 +772,11 @@ static void build_bounds(dp_ctx *c, const double *V, int threads,
             c->kg.RM = c->rm;
         }
     }
+    if (c->cells)
+        build_cells(c, V, threads);
     if (c->rows) {
         if (c->band)
             build_band(c, V, threads);
-        if (c->cells)
-            build_cells(c, V, threads);
         return;
     }
     if (c->win) {
@@ -850,7 +870,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         /* JDT_KERNEL=portable forces the portable kernel (tests run the
          * fast path both ways); read once, before any thread starts */
         const char *e = getenv("JDT_KERNEL");
-        if (e && strcmp(e, "portable") == 0)
+        if (e && (strcmp(e, "portable") == 0 || strcmp(e, "blocks") == 0))
             c.kg.isa = KERN_ISA_PORTABLE;
     }
     c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
@@ -882,7 +902,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
         share = c.rows && !nobound ? runs_share(&c) : 0.0;
         c.kg.runs = c.rows && !nobound && !(k && strcmp(k, "band") == 0) &&
                     (force || share >= 0.1);
-        c.cells = c.kg.runs && p->interp == JDT_INTERP_BILINEAR;
+        /* elsewhere the run search in scalar C (runs.c), with node_fast's
+         * block bound for the rows and nodes it does not take;
+         * JDT_KERNEL=blocks leaves it out */
+        c.sruns = c.fast && c.kg.isa == KERN_ISA_PORTABLE && !nobound &&
+                  !(k && strcmp(k, "blocks") == 0);
+        c.cells = (c.kg.runs || c.sruns) && p->interp == JDT_INTERP_BILINEAR;
         c.band = c.rows && !nobound &&
                  !(c.kg.runs && (only_runs || (!force && share >= 0.9)));
         /* the run search alone: the rows it does not take are bounded by

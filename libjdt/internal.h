@@ -545,4 +545,83 @@ static inline double lookup_cost(const double *V, const jdt_axis *ath, double ht
 }
 
 
+/* One control u of a node (thw = th + w dt): P and the successor clamped
+ * into the box (xc, yc); returns whether it lies in the box.  The
+ * expressions of dp.c node_cost, shared by kernel.c and runs.c. */
+static inline int kern_successor(const kern_grid *K, const kern_node *nd, double thw,
+                                 int32_t u, double *P, double *xc, double *yc)
+{
+    const double alpha = (K->tau[u] - nd->a0) * nd->inv_a1;
+    const double th2 = thw + alpha * K->half_dt2;
+    const double w2 = nd->w + alpha * K->dt;
+    *P = nd->q[0] + alpha * (nd->q[1] + alpha * nd->q[2]);
+    *xc = th2 < K->thmin ? K->thmin : th2 > K->thmax ? K->thmax : th2;
+    *yc = w2 < K->wmin ? K->wmin : w2 > K->wmax ? K->wmax : w2;
+    return (th2 >= K->thmin) & (th2 <= K->thmax) & (w2 >= K->wmin) & (w2 <= K->wmax);
+}
+
+/* The lookup's node (nearest) or cell (bilinear; its lower corner) of a
+ * successor clamped into the box: lookup_cost's indices. */
+static inline void kern_lookup_index(const kern_grid *K, double xc, double yc,
+                                     double *ux, double *uy, int32_t *i, int32_t *j)
+{
+    if (K->interp == JDT_INTERP_NEAREST) {
+        *i = (int32_t)((xc - K->thmin) * K->ihth + 0.5);
+        *j = (int32_t)((yc - K->wmin) * K->ihw + 0.5);
+        *i = *i > K->nth - 1 ? K->nth - 1 : *i;
+        *j = *j > K->nw - 1 ? K->nw - 1 : *j;
+    } else {
+        *ux = (xc - K->thmin) * K->ihth;
+        *uy = (yc - K->wmin) * K->ihw;
+        *i = (int32_t)*ux;
+        *j = (int32_t)*uy;
+        *i = *i > K->nth - 2 ? K->nth - 2 : *i;
+        *j = *j > K->nw - 2 ? K->nw - 2 : *j;
+    }
+}
+
+/* V_{k+1} at a successor clamped into the box, from its indices
+ * (kern_lookup_index): lookup_cost's value. */
+static inline double kern_lookup_value(const kern_grid *K, const double *V, double ux,
+                                       double uy, int32_t i, int32_t j)
+{
+    const int32_t nw = K->nw; /* nodes a stage < 2^31 (problem.c) */
+    if (K->interp == JDT_INTERP_NEAREST) {
+        return V[i * nw + j];
+    } else {
+        const int32_t o = i * nw + j;
+        double fx = ux - (double)i, fy = uy - (double)j, a, b;
+        fx = fx < 0.0 ? 0.0 : fx > 1.0 ? 1.0 : fx;
+        fy = fy < 0.0 ? 0.0 : fy > 1.0 ? 1.0 : fy;
+        a = lookup_blend(V[o], V[o + 1], fy);
+        b = lookup_blend(V[o + nw], V[o + nw + 1], fy);
+        return lookup_blend(a, b, fx);
+    }
+}
+
+/* The run search in scalar C (runs.c), the default fast path where the
+ * AVX-512 kernel is not: a row's constants, ok = 0 where the search does
+ * not apply to the row (kern_runs_take, or slopes not finite and
+ * nonzero). */
+typedef struct kern_runs_row {
+    double bw, bt, ibw, ibt, gw, gt; /* positions' slopes per control */
+    double sg;                       /* the sign of 1/a1 */
+    double dc, idc;                  /* dt P's curvature over controls */
+    double a1, iq2;                  /* 1 / (1/a1), 1 / q2 */
+    double mw, mt, tmag;             /* what the positions round with */
+    int ok;
+} kern_runs_row;
+void kern_runs_row_init(const kern_grid *K, double inv_a1, double q2, kern_runs_row *r);
+/* One node nd of a row r takes (r->ok) over the controls [lo, hi] that
+ * hold its every in-box control (dp.c node_interval): the reference
+ * loop's minimum into *best and its lowest index (-1 if none is finite)
+ * into *arg, from the runs of controls that read one node (nearest; V) or
+ * cell (bilinear; K->C bounds them).  Vlow: a lower bound of V_{k+1}
+ * (its minimum).  Returns 0, and leaves *best and *arg alone, where the
+ * node is beyond the search (P's vertex far out, a curvature not normal,
+ * positions' rounding near a control): the caller takes another path. */
+int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
+                   const kern_node *nd, int32_t lo, int32_t hi, double Vlow,
+                   double *best, int32_t *arg);
+
 #endif

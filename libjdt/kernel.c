@@ -53,79 +53,19 @@ void kern_states(const task_ctx *c, const task_row *r, int criterion,
     }
 }
 
-/* One control: P, and the successor clamped into the box (xc, yc);
- * returns whether it lies in the box.  The expressions of node_cost. */
-static inline int successor(double tau, double a0, double ia1, double q0,
-                            double q1, double q2, double thw, double w,
-                            double dt, double h2, double thmin, double thmax,
-                            double wmin, double wmax, double *P, double *xc,
-                            double *yc)
-{
-    const double alpha = (tau - a0) * ia1;
-    const double th2 = thw + alpha * h2;
-    const double w2 = w + alpha * dt;
-    *P = q0 + alpha * (q1 + alpha * q2);
-    *xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
-    *yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
-    return (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) & (w2 <= wmax);
-}
-
 KERN_CLONES
 static void costs(const kern_grid *K, const double *restrict V,
                   const kern_node *nd, int32_t lo, int32_t hi,
                   double *restrict out)
 {
-    const double *restrict tau = K->tau;
-    const double thmin = K->thmin, thmax = K->thmax, wmin = K->wmin,
-                 wmax = K->wmax, ihth = K->ihth, ihw = K->ihw, dt = K->dt,
-                 h2 = K->half_dt2;
-    const int32_t nth1 = K->nth - 1, nw1 = K->nw - 1;
-    const int32_t nw = K->nw; /* nodes a stage < 2^31 (problem.c) */
-    const double thw = nd->th + nd->w * dt, w = nd->w, a0 = nd->a0,
-                 ia1 = nd->inv_a1, q0 = nd->q[0], q1 = nd->q[1],
-                 q2 = nd->q[2];
+    const double thw = nd->th + nd->w * K->dt, dt = K->dt;
     int32_t u;
-    if (K->interp == JDT_INTERP_NEAREST) {
-        for (u = lo; u <= hi; u++) {
-            double P, xc, yc;
-            const int in = successor(tau[u], a0, ia1, q0, q1, q2, thw, w, dt,
-                                     h2, thmin, thmax, wmin, wmax, &P, &xc,
-                                     &yc);
-            int32_t i = (int32_t)((xc - thmin) * ihth + 0.5);
-            int32_t j = (int32_t)((yc - wmin) * ihw + 0.5);
-            double v;
-            i = i > nth1 ? nth1 : i;
-            j = j > nw1 ? nw1 : j;
-            v = V[i * nw + j];
-            out[u] = in ? dt * P + v : INFINITY;
-        }
-    } else {
-        const int32_t nth2 = K->nth - 2, nw2 = K->nw - 2;
-        for (u = lo; u <= hi; u++) {
-            double P, xc, yc;
-            const int in = successor(tau[u], a0, ia1, q0, q1, q2, thw, w, dt,
-                                     h2, thmin, thmax, wmin, wmax, &P, &xc,
-                                     &yc);
-            const double ux = (xc - thmin) * ihth, uy = (yc - wmin) * ihw;
-            int32_t i = (int32_t)ux, j = (int32_t)uy;
-            int32_t o;
-            double fx, fy, a, b, r00, r01, r10, r11, v;
-            i = i > nth2 ? nth2 : i;
-            j = j > nw2 ? nw2 : j;
-            fx = ux - (double)i;
-            fy = uy - (double)j;
-            fx = fx < 0.0 ? 0.0 : fx > 1.0 ? 1.0 : fx;
-            fy = fy < 0.0 ? 0.0 : fy > 1.0 ? 1.0 : fy;
-            o = i * nw + j;
-            r00 = V[o];
-            r01 = V[o + 1];
-            r10 = V[o + nw];
-            r11 = V[o + nw + 1];
-            a = lookup_blend(r00, r01, fy);
-            b = lookup_blend(r10, r11, fy);
-            v = lookup_blend(a, b, fx);
-            out[u] = in ? dt * P + v : INFINITY;
-        }
+    for (u = lo; u <= hi; u++) {
+        double P, xc, yc, ux = 0.0, uy = 0.0;
+        int32_t i, j;
+        const int in = kern_successor(K, nd, thw, u, &P, &xc, &yc);
+        kern_lookup_index(K, xc, yc, &ux, &uy, &i, &j);
+        out[u] = in ? dt * P + kern_lookup_value(K, V, ux, uy, i, j) : INFINITY;
     }
 }
 

@@ -8,6 +8,7 @@ jdt_sources = files(
   'dp.c',
   'kernel.c',
   'kernel_avx512.c',
+  'runs.c',
   'crc32c.c',
   'policy.c',
   'trace.c',

@@ -533,7 +533,7 @@ static void rows_rounds(int nround, int edges)
         tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0,
-        own = 0;
+        own = 0, sruns = 0, sruns_left = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
               inbox_m = 0, surv_m = 0, edge = 0;
     for (round = 0; round < nround; round++) {
@@ -739,6 +739,32 @@ static void rows_rounds(int nround, int edges)
                                       "nodes %.17g",
                                       round, band, isa, vm0, vr0);
                 }
+                if (isa == 0 && band >= 3) {
+                    /* the run search in scalar C (runs.c), node by node
+                     * over the same intervals, with V's minimum as the
+                     * first cut's bound (band 3) or none (band 4): the
+                     * rule's result wherever it takes the node */
+                    kern_runs_row rr;
+                    kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
+                    for (t = 0; t < n && rr.ok; t++) {
+                        const kern_node nd = rows_node(&R, t);
+                        double bs = -7.0, bb;
+                        int32_t as = -7, b;
+                        if (R.kind && kind[t] != 1)
+                            continue;
+                        if (!kern_runs_node(&K, V, &rr, &nd, lo[t], hi[t],
+                                            band == 3 ? K.Vmin : -INFINITY, &bs, &as)) {
+                            sruns_left++;
+                            continue;
+                        }
+                        b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
+                        if (!(as == b && memcmp(&bs, &bb, sizeof bb) == 0))
+                            ck_abort_msg("round %d band %d node %d of %d, scalar run search: "
+                                         "index %d cost %.17g, rule %d %.17g",
+                                         round, band, t, n, as, bs, b, bb);
+                        sruns++;
+                    }
+                }
                 if (isa == 1) {
                     /* the same row with the AVX-512 kernel's own
                      * intervals (R->lo NULL, every node scanned, as dp.c
@@ -847,6 +873,9 @@ static void rows_rounds(int nround, int edges)
                     "intervals' controls survive the bound\n",
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
+    fprintf(stderr, "kernel: the scalar run search takes %d row nodes (%d left to the "
+                    "caller)\n", sruns, sruns_left);
+    ck_assert_int_gt(sruns, nround);
     if (kern_isa() == KERN_ISA_AVX512)
         ck_assert_int_gt(own, nround * 3);
     if (edges == 2) {
@@ -930,9 +959,13 @@ START_TEST(runs_corner_nodes)
 {
     enum { NTH = 9, NW = 33, NU = 81, U = 40 };
     static double V[NTH * NW], tau[NU], out[NU];
-    int trial, corners = 0, checked = 0;
-    if (!have_avx512("the corner test"))
-        return;
+    int trial, corners = 0, checked = 0, scalar = 0;
+    /* the AVX-512 row kernel where this CPU has it; the scalar run search
+     * (runs.c) everywhere */
+    const int avx = kern_isa() == KERN_ISA_AVX512;
+    if (!avx)
+        fprintf(stderr, "kernel: no AVX-512 kernel here: the corner test runs the scalar "
+                        "run search alone\n");
     for (trial = 0; trial < rounds(20000); trial++) {
         kern_grid K;
         kern_rows R;
@@ -983,9 +1016,6 @@ START_TEST(runs_corner_nodes)
             V[u] = 8.0;
         V[(4 + low / 2) * NW + 16 + low % 2] = 0.0;
         V[5 * NW + 20] = 4.0;
-        best = -7.0;
-        arg = -7;
-        kern_rows_scan(&K, V, &R, &best, &arg, out);
         nd.th = R.th;
         nd.w = w;
         nd.a0 = a0;
@@ -994,18 +1024,38 @@ START_TEST(runs_corner_nodes)
         nd.q[1] = q1;
         nd.q[2] = R.q2;
         b = oracle(&K, V, &nd, lo, hi, &bb);
-        if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-            ck_abort_msg("trial %d: th %a w %a a0 %a, low node %d, control 40 reads (%d, "
-                         "%d): index %d cost %.17g, rule %d %.17g",
-                         trial, R.th, w, a0, low, ci, cj, arg, best, b, bb);
-        checked++;
+        if (avx) {
+            best = -7.0;
+            arg = -7;
+            kern_rows_scan(&K, V, &R, &best, &arg, out);
+            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d: th %a w %a a0 %a, low node %d, control 40 reads (%d, "
+                             "%d): index %d cost %.17g, rule %d %.17g",
+                             trial, R.th, w, a0, low, ci, cj, arg, best, b, bb);
+            checked++;
+        }
+        {
+            kern_runs_row rr;
+            kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
+            ck_assert(rr.ok);
+            best = -7.0;
+            arg = -7;
+            /* V's minimum, 0, bounds the first cut */
+            ck_assert(kern_runs_node(&K, V, &rr, &nd, lo, hi, 0.0, &best, &arg));
+            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d, scalar run search: th %a w %a a0 %a, low node %d, "
+                             "control 40 reads (%d, %d): index %d cost %.17g, rule %d %.17g",
+                             trial, R.th, w, a0, low, ci, cj, arg, best, b, bb);
+            scalar++;
+        }
         /* the lookup at the corner reads one axis's next node only */
         corners += (ci == 5) != (cj == 17) && ci == 4 + low / 2 && cj == 16 + low % 2 &&
                    b == U;
     }
-    fprintf(stderr, "kernel: %d corner rows, %d with the unique minimum at a corner node "
-                    "the run search meets only between two crossings\n",
-            checked, corners);
+    fprintf(stderr, "kernel: %d corner rows (%d through the AVX-512 kernel), %d with the "
+                    "unique minimum at a corner node the run search meets only between two "
+                    "crossings\n",
+            scalar, checked, corners);
     ck_assert_int_gt(corners, 0);
 }
 END_TEST

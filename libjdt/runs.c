@@ -1,0 +1,360 @@
+/*
+ * runs.c - the run search in scalar C: the fast path's default wherever
+ * the AVX-512 row kernel is not (other x86-64 CPUs, aarch64, any C99
+ * compiler).  One node at a time.
+ *
+ * Along a node's controls x the successor's positions (in nodes) are
+ * affine, pos_w(x) = Aw + bw x and pos_t(x) = At + bt x in real
+ * arithmetic, so the node that the lookup reads (nearest) or the cell
+ * whose corners it blends (bilinear) changes only where a position
+ * crosses a half-integer (an integer): the controls fall into runs that
+ * read one node or one cell.  Over a run dt P is a convex quadratic,
+ * dv + dc (x - uv)^2, and V_{k+1} is one value (nearest) or at least the
+ * cell's minimum (bilinear, K->C), which bounds every cost of the run.
+ *
+ * Invariants:
+ *  - Every cost compared is computed with the reference's operations
+ *    (kern_successor, kern_lookup_index, kern_lookup_value: those of
+ *    dp.c node_cost), and the result is the first of the least cost, as
+ *    the reference loop's strict < leaves it.  A control is left out
+ *    only where a lower bound of its cost exceeds a cost already found by
+ *    margins far above rounding (4e-12 of the cost and 1e-12 of P's
+ *    terms, as in kernel_avx512.c), so it can be neither the minimum nor
+ *    a tie of it.
+ *  - A run holds exactly the controls that read its node or cell.  The
+ *    lookup's indices are monotone in the control (every operation from
+ *    the control to an index is, under IEEE rounding), so those controls
+ *    form an interval.  The walk starts from a control's exact indices
+ *    and predicts each run's end from the affine positions; where a
+ *    prediction falls within eps of a control (eps, some 10^4 times the
+ *    positions' rounding and at least 1e-9 of a control, as
+ *    kernel_avx512.c's), it takes the end from the exact indices of the
+ *    controls there instead.
+ */
+#include "internal.h"
+
+#include <math.h>
+/* floor and ceil of |x| < 2^52 by conversion, without a call (ceil and
+ * floor are libm calls on baseline x86-64) */
+static inline double ffloor(double x)
+{
+    const double t = (double)(int64_t)x;
+    return t > x ? t - 1.0 : t;
+}
+
+static inline double fceil(double x)
+{
+    const double t = (double)(int64_t)x;
+    return t < x ? t + 1.0 : t;
+}
+
+static inline double dmin(double a, double b)
+{
+    return a < b ? a : b;
+}
+
+static inline double dmax(double a, double b)
+{
+    return a > b ? a : b;
+}
+
+/* x within [-4, top + 4] (NaN to -4) */
+static inline double clampc(double x, double top)
+{
+    return dmin(x > -4.0 ? x : -4.0, top + 4.0);
+}
+
+void kern_runs_row_init(const kern_grid *K, double inv_a1, double q2, kern_runs_row *r)
+{
+    const double a = K->hu * inv_a1;
+    const double wabs = fabs(K->wmin) > fabs(K->wmax) ? fabs(K->wmin) : fabs(K->wmax);
+    r->bw = K->dt * a * K->ihw;
+    r->bt = K->half_dt2 * a * K->ihth;
+    r->ibw = 1.0 / r->bw;
+    r->ibt = 1.0 / r->bt;
+    r->gw = fabs(r->ibw);
+    r->gt = fabs(r->ibt);
+    r->sg = inv_a1 > 0.0 ? 1.0 : -1.0;
+    r->dc = (K->dt * q2) * (a * a);
+    r->idc = 1.0 / r->dc;
+    r->a1 = 1.0 / inv_a1;
+    r->iq2 = 1.0 / q2;
+    /* as kernel_avx512.c runs_setup: the magnitudes (in nodes) that a
+     * position's rounding scales with */
+    r->mw = 3.0 * (fabs(K->wmin) + fabs(K->wmax)) * K->ihw + (double)K->nw;
+    r->mt = (3.0 * (fabs(K->thmin) + fabs(K->thmax)) + 2.0 * wabs * K->dt) * K->ihth +
+            (double)K->nth;
+    r->tmag = fabs(K->tau[0]) + fabs(K->tau[K->nu - 1]);
+    r->ok = isfinite(r->bw) && isfinite(r->bt) && r->bw != 0.0 && r->bt != 0.0 &&
+            kern_runs_take(fabs(r->bw) + fabs(r->bt), K->nu) && r->dc > 0x1p-1000 &&
+            r->dc < INFINITY && isfinite(r->idc) && isfinite(r->a1) && isfinite(r->iq2);
+}
+
+/* The lookup's node or cell of control u, as the flat index i nw + j. */
+static inline int32_t key_of(const kern_grid *K, const kern_node *nd, double thw, int32_t u,
+                             int32_t *i, int32_t *j)
+{
+    double P, xc, yc, ux, uy;
+    (void)kern_successor(K, nd, thw, u, &P, &xc, &yc);
+    kern_lookup_index(K, xc, yc, &ux, &uy, i, j);
+    return *i * K->nw + *j;
+}
+
+/* The exact cost of control u: node_cost's. */
+static inline double cost_of(const kern_grid *K, const double *V, const kern_node *nd,
+                             double thw, int32_t u)
+{
+    double P, xc, yc, ux = 0.0, uy = 0.0;
+    int32_t i, j;
+    const int in = kern_successor(K, nd, thw, u, &P, &xc, &yc);
+    kern_lookup_index(K, xc, yc, &ux, &uy, &i, &j);
+    return in ? K->dt * P + kern_lookup_value(K, V, ux, uy, i, j) : INFINITY;
+}
+
+/* The first of the least: cost c at control u against (*best, *arg). */
+static inline void keep(double c, int32_t u, double *best, int32_t *arg)
+{
+    if (c < *best || (c == *best && u < *arg)) {
+        *best = c;
+        *arg = u;
+    }
+}
+
+typedef struct run {
+    int32_t a, e; /* its controls */
+    int32_t k;    /* its node or cell, i nw + j */
+    double lb;    /* dt P at its control nearest P's vertex + V or K->C */
+} run;
+
+/* The node's constants for the search. */
+typedef struct node_c {
+    double thw, Aw, At, eps, uv, ru, dv, tM;
+    double hs; /* the next crossing: a position at index + hs */
+    int32_t itop, jtop; /* the last index on each axis (n - 1 or n - 2) */
+} node_c;
+
+/* Every cost of run R that can reach or tie the minimum, into (*best,
+ * *arg): from its control nearest P's vertex outwards while the bound
+ * dt P + V (or the cell minimum) is within the margins of *best. */
+static void scan_run(const kern_grid *K, const double *V, const double *L, const kern_runs_row *r,
+                     const kern_node *nd, const node_c *c, const run *R, double *best,
+                     int32_t *arg)
+{
+    const double v = L[R->k];
+    const double xc = c->ru < (double)R->a ? (double)R->a : c->ru > (double)R->e ? (double)R->e : c->ru;
+    int32_t y;
+    const int32_t x0 = (int32_t)xc;
+    keep(cost_of(K, V, nd, c->thw, x0), x0, best, arg);
+    for (y = x0 - 1; y >= R->a; y--) {
+        const double d = (double)y - c->uv;
+        if (c->dv + r->dc * (d * d) + v > *best + 4e-12 * fabs(*best) + c->tM)
+            break;
+        keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
+    }
+    for (y = x0 + 1; y <= R->e; y++) {
+        const double d = (double)y - c->uv;
+        if (c->dv + r->dc * (d * d) + v > *best + 4e-12 * fabs(*best) + c->tM)
+            break;
+        keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
+    }
+}
+
+/* The crossings of one axis from index i (offset A, 1/slope ib, g
+ * controls apart) in the walk [wl, wh]: the first control past each
+ * into out (at most KERN_RUNS_MAX), their count returned; *amb set where
+ * a crossing lies within eps of a control (or the model disagrees with
+ * wl's exact index).  None past the clamped edge the index moves
+ * towards. */
+static int32_t crossings(const node_c *c, double sg, int32_t i, int32_t top, double A,
+                         double ib, double g, int32_t wl, int32_t wh, int32_t *out, int *amb)
+{
+    const int32_t room = sg > 0.0 ? top - i : i;
+    const double end = (double)wh + c->eps;
+    double x = ((double)i + c->hs - A) * ib;
+    int32_t n = 0;
+    if (!(x - c->eps > (double)wl)) {
+        *amb |= room > 0;
+        return 0;
+    }
+    while (n < room && x <= end) {
+        const double rn = ffloor(x + 0.5);
+        if (n == KERN_RUNS_MAX || !(fabs(x - rn) > c->eps)) {
+            *amb = 1;
+            return n;
+        }
+        out[n++] = (int32_t)(rn > x ? rn : rn + 1.0);
+        x += g;
+    }
+    return n;
+}
+
+/* Run nr: controls [a, e] reading node or cell k; its bound, and the
+ * first of the least bound in *m. */
+static inline void add_run(const node_c *c, const kern_runs_row *r, const double *L, run *runs,
+                           int32_t nr, int32_t a, int32_t e, int32_t k, double *lbm, int32_t *m)
+{
+    run *R = &runs[nr];
+    const double xc = dmin(dmax(c->ru, (double)a), (double)e);
+    const double d = xc - c->uv;
+    const double lb = c->dv + r->dc * (d * d) + L[k];
+    const int lt = lb < *lbm;
+    R->a = a;
+    R->e = e;
+    R->k = k;
+    R->lb = lb;
+    *lbm = lt ? lb : *lbm;
+    *m = lt ? nr : *m;
+}
+
+int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
+                   const kern_node *nd, int32_t lo, int32_t hi, double Vlow,
+                   double *best, int32_t *arg)
+{
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
+    const double *L = nearest ? V : K->C;
+    const double dt = K->dt, q0 = nd->q[0], q1 = nd->q[1], q2 = nd->q[2];
+    const double alpha0 = (K->tau[0] - nd->a0) * nd->inv_a1;
+    const double tmag = r->tmag + fabs(nd->a0);
+    run runs[KERN_RUNS_MAX];
+    node_c c;
+    double b, bst = INFINITY, top;
+    int32_t u, wl, wh, x, i, j, k, nr = 0, m = -1, t, ag = -1;
+    c.thw = nd->th + nd->w * dt;
+    c.Aw = (nd->w + dt * alpha0 - K->wmin) * K->ihw;
+    c.At = (c.thw + K->half_dt2 * alpha0 - K->thmin) * K->ihth;
+    /* eps, in controls: kernel_avx512.c runs_prep's */
+    c.eps = 1e-11 * (((r->mw + fabs(c.Aw)) * r->gw + (r->mt + fabs(c.At)) * r->gt) +
+                     ((double)K->nu + tmag * K->ihu)) +
+            1e-9;
+    {
+        /* P's vertex: alpha av, control uv; over controls x, dt P = dv +
+         * dc (x - uv)^2; the costs' rounding, far inside tM */
+        const double av = (0.0 - q1) * (0.5 * r->iq2);
+        const double A = fabs(av) + (tmag + tmag) * fabs(nd->inv_a1);
+        c.uv = ((av * r->a1 + nd->a0) - K->tau[0]) * K->ihu;
+        c.dv = dt * (q0 + av * (q1 + av * q2));
+        c.tM = 1e-12 * (dt * ((fabs(q0) + fabs(q1) * A) + q2 * (A * A)));
+    }
+    if (!(c.eps < 0.25 && fabs(c.uv) < 0x1p50 && c.tM - c.tM == 0.0 && c.dv - c.dv == 0.0 &&
+          c.Aw - c.Aw == 0.0 && c.At - c.At == 0.0))
+        return 0;
+    c.ru = ffloor(c.uv + 0.5);
+    c.hs = nearest ? 0.5 * r->sg : r->sg > 0.0 ? 1.0 : 0.0;
+    c.itop = K->nth - (nearest ? 1 : 2);
+    top = (double)(K->nu - 1);
+    c.jtop = K->nw - (nearest ? 1 : 2);
+    wl = lo;
+    wh = hi;
+    {
+        /* a first cost b at P's vertex, clamped into the controls surely
+         * in the box (positions in [0, n - 1] by more than eps); no control
+         * x where dt P(x) + Vlow exceeds it (with the margins) can reach
+         * the minimum */
+        const double xw0 = (0.0 - c.Aw) * r->ibw, xw1 = ((double)(K->nw - 1) - c.Aw) * r->ibw;
+        const double xt0 = (0.0 - c.At) * r->ibt, xt1 = ((double)(K->nth - 1) - c.At) * r->ibt;
+        /* clamped into [-4, nu + 3], so that the conversions are exact */
+        const double flo = clampc(dmax(dmin(xw0, xw1), dmin(xt0, xt1)) + c.eps, top);
+        const double fhi = clampc(dmin(dmax(xw0, xw1), dmax(xt0, xt1)) - c.eps, top);
+        double blo = fceil(flo), bhi = ffloor(fhi);
+        blo = blo < (double)lo ? (double)lo : blo;
+        bhi = bhi > (double)hi ? (double)hi : bhi;
+        b = INFINITY;
+        u = lo;
+        if (blo <= bhi) {
+            const double c0 = c.ru < blo ? blo : c.ru > bhi ? bhi : c.ru;
+            u = (int32_t)c0;
+            b = cost_of(K, V, nd, c.thw, u);
+            keep(b, u, &bst, &ag);
+        }
+        if (b < INFINITY && Vlow > -INFINITY) {
+            const double t0 = b + 4e-12 * fabs(b) + c.tM;
+            const double rhs = ((t0 - Vlow) - c.dv) + 1e-12 * (fabs(Vlow) + fabs(c.dv));
+            const double rho = sqrt(dmax(rhs * r->idc, 0.0));
+            const double del = 1e-9 * ((1.0 + fabs(c.uv)) + rho) + c.eps;
+            if (rho - rho == 0.0) {
+                const double l = fceil(clampc((c.uv - rho) - del, top)),
+                             h = ffloor(clampc((c.uv + rho) + del, top));
+                if (l > (double)wl)
+                    wl = (int32_t)l;
+                if (h < (double)wh)
+                    wh = (int32_t)h;
+                if (u < wl)
+                    wl = u;
+                if (u > wh)
+                    wh = u;
+            }
+        }
+        /* the controls more than a control outside the surely-in-box ones
+         * are surely out of it */
+        {
+            const double l = fceil(flo - 1.0) - 1.0, h = ffloor(fhi + 1.0) + 1.0;
+            if (l > (double)wl)
+                wl = (int32_t)l;
+            if (h < (double)wh)
+                wh = (int32_t)h;
+        }
+    }
+    if (wl > wh) {
+        *best = bst;
+        *arg = ag;
+        return 1;
+    }
+    /* the walk, from wl's exact indices: each axis's crossings in [wl,
+     * wh] (controls |1/b| apart), merged into runs; where a crossing lies
+     * within eps of a control, the runs from every control's exact
+     * indices instead */
+    {
+        int32_t cw[KERN_RUNS_MAX + 1], ct[KERN_RUNS_MAX + 1];
+        int32_t nwc, ntc, pw = 0, pt = 0;
+        const int32_t sgi = r->sg > 0.0 ? 1 : -1;
+        int amb = 0;
+        double lbm = INFINITY;
+        k = key_of(K, nd, c.thw, wl, &i, &j);
+        nwc = crossings(&c, r->sg, j, c.jtop, c.Aw, r->ibw, r->gw, wl, wh, cw, &amb);
+        ntc = crossings(&c, r->sg, i, c.itop, c.At, r->ibt, r->gt, wl, wh, ct, &amb);
+        x = wl;
+        if (!amb && nwc + ntc < KERN_RUNS_MAX) {
+            cw[nwc] = ct[ntc] = wh + 1; /* past the last */
+            for (;;) {
+                const int32_t a = cw[pw], q = ct[pt];
+                const int32_t e1 = a < q ? a : q; /* the next run's first */
+                const int aw = a == e1, at = q == e1;
+                add_run(&c, r, L, runs, nr, x, e1 - 1, k, &lbm, &m);
+                nr++;
+                if (e1 > wh)
+                    break;
+                pw += aw;
+                pt += at;
+                j += aw ? sgi : 0;
+                i += at ? sgi : 0;
+                k = i * K->nw + j;
+                x = e1;
+            }
+        } else {
+            int32_t y;
+            for (y = wl + 1; y <= wh + 1; y++) {
+                const int32_t ky = y <= wh ? key_of(K, nd, c.thw, y, &i, &j) : -1;
+                if (ky != k) {
+                    if (nr == KERN_RUNS_MAX)
+                        return 0; /* beyond kern_runs_take's count: not expected */
+                    add_run(&c, r, L, runs, nr, x, y - 1, k, &lbm, &m);
+                    nr++;
+                    x = y;
+                    k = ky;
+                }
+            }
+        }
+    }
+    if (m >= 0) {
+        /* the run of the least bound first, then every run whose bound
+         * is within the margins of the best cost so far (none where every
+         * run reads +inf) */
+        scan_run(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
+        for (t = 0; t < nr; t++)
+            if (t != m && runs[t].lb <= bst + 4e-12 * fabs(bst) + c.tM)
+                scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+    }
+    *best = bst;
+    *arg = ag;
+    return 1;
+}
