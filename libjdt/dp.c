@@ -112,6 +112,7 @@ typedef struct dp_scratch {
     int32_t *lo, *hi, *idx, *arg, *kind;
     double *best, *work;
     double *rwork; /* KERN_RWORK doubles (c->rows) */
+    void *prep;    /* KERN_RUNS_PREP bytes a node (c->sruns) */
     uint32_t *mask;
 } dp_scratch;
 
@@ -482,6 +483,52 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     }
 }
 
+/* A row through the run search in scalar C (runs.c), which the row r
+ * takes: the nodes' intervals in one pass (kern_intervals), then the
+ * search; a node of kind 0 gets +inf and -1, one of kind 2 (degenerate)
+ * the reference loop, one the search leaves node_fast. */
+static void sruns_row(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
+                      const dp_node *n0, const kern_runs_row *r, double *V, int16_t *ctrl)
+{
+    kern_rows R;
+    int32_t j;
+    memset(&R, 0, sizeof R);
+    R.th = n0->th;
+    R.inv_a1 = n0->inv_a1;
+    R.inv_A1 = n0->inv_A1;
+    R.q2 = n0->q[2];
+    R.w = c->wnode;
+    R.a0 = sc->a0;
+    R.q0 = sc->q0;
+    R.q1 = sc->q1;
+    R.lo = sc->lo;
+    R.hi = sc->hi;
+    R.kind = sc->kind;
+    R.n = c->nw;
+    kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
+    kern_runs_rows(&c->kg, Vnext, r, &R, c->vmin, sc->best, sc->arg, sc->prep);
+    for (j = 0; j < c->nw; j++) {
+        if (sc->kind[j] == 1 && sc->arg[j] != -2) {
+            V[j] = sc->best[j];
+            ctrl[j] = (int16_t)sc->arg[j];
+        } else if (sc->kind[j] == 0) {
+            V[j] = INFINITY;
+            ctrl[j] = -1;
+        } else {
+            dp_node n = *n0;
+            double best = INFINITY;
+            int32_t arg = -1;
+            row_node(c, sc, j, &n);
+            if (sc->kind[j] == 1)
+                node_fast(c, Vnext, &n, sc->cost, &best, &arg);
+            else
+                node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
+            V[j] = best;
+            ctrl[j] = (int16_t)arg;
+        }
+    }
+}
+
 /* One theta row of stage k: fills V[j] and ctrl[j] for all dtheta3 nodes.
  * Returns 1 if the row's state is feasible. */
 static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
@@ -565,21 +612,10 @@ static int dp_row(const dp_ctx *c, int32_t k, const task_at *at, int32_t i,
             return 1;
         }
         if (c->sruns) {
-            /* the run search in scalar C where it takes the row and the
-             * node, else node_fast */
             kern_runs_row rr;
             kern_runs_row_init(&c->kg, n.inv_a1, n.q[2], &rr);
             if (rr.ok) {
-                for (j = 0; j < c->nw; j++) {
-                    double best, alo, ahi;
-                    int32_t arg, lo, hi;
-                    row_node(c, sc, j, &n);
-                    if (node_interval(c, Vnext, &n, &best, &arg, &lo, &hi, &alo, &ahi) &&
-                        !kern_runs_node(&c->kg, Vnext, &rr, &n, lo, hi, c->vmin, &best, &arg))
-                        node_fast(c, Vnext, &n, sc->cost, &best, &arg);
-                    V[j] = best;
-                    ctrl[j] = (int16_t)arg;
-                }
+                sruns_row(c, Vnext, sc, &n, &rr, V, ctrl);
                 return 1;
             }
         }
@@ -774,11 +810,10 @@ static void build_bounds(dp_ctx *c, const double *V, int threads,
     }
     if (c->cells)
         build_cells(c, V, threads);
-    if (c->rows) {
-        if (c->band)
-            build_band(c, V, threads);
+    if (c->band)
+        build_band(c, V, threads);
+    if (c->rows || c->sruns)
         return;
-    }
     if (c->win) {
         build_window_min(c, V, threads);
         c->kg.W = c->win;
@@ -800,6 +835,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
     pf_writer *w = NULL;
     double *Vnext = NULL, *Vcur = NULL, *tau = NULL, *wnode = NULL, *thcs = NULL;
     double *rwork = NULL;
+    unsigned char *prepw = NULL;
     double *scratch = NULL;
     dp_scratch *sc = NULL;
     unsigned char *feas = NULL;
@@ -908,7 +944,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.sruns = c.fast && c.kg.isa == KERN_ISA_PORTABLE && !nobound &&
                   !(k && strcmp(k, "blocks") == 0);
         c.cells = (c.kg.runs || c.sruns) && p->interp == JDT_INTERP_BILINEAR;
-        c.band = c.rows && !nobound &&
+        c.band = (c.rows || c.sruns) && !nobound &&
                  !(c.kg.runs && (only_runs || (!force && share >= 0.9)));
         /* the run search alone: the rows it does not take are bounded by
          * the stage's minimum */
@@ -983,8 +1019,10 @@ int jdt_solve(const jdt_problem *p, const char *path,
     bper = (size_t)c.nwp * (17u * sizeof(double) + sizeof(kern_node) +
                            5u * sizeof(int32_t) + sizeof(uint32_t));
     bper = (bper + 63u) / 64u * 64u; /* blocks a multiple of 64 bytes apart */
-    if (c.prune || c.rows)
+    if (c.prune || c.rows || c.sruns)
         batch = malloc((size_t)threads * bper);
+    if (c.sruns)
+        prepw = malloc((size_t)threads * (size_t)c.nwp * KERN_RUNS_PREP);
     if (c.rows)
         rwork = malloc((size_t)threads * KERN_RWORK * sizeof *rwork);
     if ((!vmap && (!Vnext || !Vcur || (c.bound && !c.bmin) ||
@@ -992,7 +1030,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
                    (rbytes && !c.rowmin))) ||
         !feas ||
         !tau || !wnode || !thcs || (c.band && !c.bandtmp) ||
-        !sc || !scratch || ((c.prune || c.rows) && !batch) || (c.rows && !rwork)) {
+        !sc || !scratch || ((c.prune || c.rows || c.sruns) && !batch) || (c.rows && !rwork) ||
+        (c.sruns && !prepw)) {
         rc = err_set(err, JDT_E_NOMEM,
                      "cannot allocate 2 x %zu cost-to-go values and the "
                      "solver's tables",
@@ -1024,7 +1063,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
             sc[t].q1 = b + 2 * (size_t)c.nwp;
             sc[t].cost = b + 3 * (size_t)c.nwp;
             sc[t].rwork = rwork ? rwork + (size_t)t * KERN_RWORK : NULL;
-            if (c.prune || c.rows) {
+            sc[t].prep = prepw ? prepw + (size_t)t * (size_t)c.nwp * KERN_RUNS_PREP : NULL;
+            if (c.prune || c.rows || c.sruns) {
                 unsigned char *q = batch + (size_t)t * bper;
                 const size_t nw = (size_t)c.nwp;
                 sc[t].work = (double *)(void *)q;
@@ -1271,5 +1311,6 @@ out:
     free(c.bandtmp);
     free(batch);
     free(rwork);
+    free(prepw);
     return rc;
 }

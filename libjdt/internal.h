@@ -623,5 +623,12 @@ void kern_runs_row_init(const kern_grid *K, double inv_a1, double q2, kern_runs_
 int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
                    const kern_node *nd, int32_t lo, int32_t hi, double Vlow,
                    double *best, int32_t *arg);
+/* kern_runs_node for the nodes of R (kern_rows: with kind set, those of
+ * kind 1; lo, hi set), every set-up first, then every walk; a node the
+ * search does not take gets arg[t] = -2 (best[t] unset) for the caller.
+ * work: KERN_RUNS_PREP bytes a node. */
+#define KERN_RUNS_PREP 192
+void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,
+                    const kern_rows *R, double Vlow, double *best, int32_t *arg, void *work);
 
 #endif

@@ -34,18 +34,41 @@
 #include "internal.h"
 
 #include <math.h>
-/* floor and ceil of |x| < 2^52 by conversion, without a call (ceil and
- * floor are libm calls on baseline x86-64) */
+
+/* Compiled for AVX2 and the baseline ISA where GCC or Clang support
+ * target_clones (AVX2's rounding instructions take floor and ceil), and
+ * the loader picks one; elsewhere portable C.  Scalar code either way. */
+#if defined(JDT_HAVE_TARGET_CLONES)
+#define RUNS_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RUNS_CLONES
+#endif
+/* the pieces inlined into each clone */
+#if defined(__GNUC__)
+#define RUNS_INL static inline __attribute__((always_inline))
+#else
+#define RUNS_INL static inline
+#endif
+/* floor and ceil of |x| < 2^51 without a call or a branch (ceil and
+ * floor are libm calls on baseline x86-64, and a branch on their
+ * rounding is taken at random): the nearest integer by the sum with
+ * 1.5 2^52 (exact in round-to-nearest, which the library keeps), then a
+ * step where it lies on the wrong side */
+static inline double fnear(double x)
+{
+    return (x + 0x1.8p52) - 0x1.8p52;
+}
+
 static inline double ffloor(double x)
 {
-    const double t = (double)(int64_t)x;
-    return t > x ? t - 1.0 : t;
+    const double r = fnear(x);
+    return r - (double)(r > x);
 }
 
 static inline double fceil(double x)
 {
-    const double t = (double)(int64_t)x;
-    return t < x ? t + 1.0 : t;
+    const double r = fnear(x);
+    return r + (double)(r < x);
 }
 
 static inline double dmin(double a, double b)
@@ -91,7 +114,7 @@ void kern_runs_row_init(const kern_grid *K, double inv_a1, double q2, kern_runs_
 }
 
 /* The lookup's node or cell of control u, as the flat index i nw + j. */
-static inline int32_t key_of(const kern_grid *K, const kern_node *nd, double thw, int32_t u,
+RUNS_INL int32_t key_of(const kern_grid *K, const kern_node *nd, double thw, int32_t u,
                              int32_t *i, int32_t *j)
 {
     double P, xc, yc, ux, uy;
@@ -101,7 +124,7 @@ static inline int32_t key_of(const kern_grid *K, const kern_node *nd, double thw
 }
 
 /* The exact cost of control u: node_cost's. */
-static inline double cost_of(const kern_grid *K, const double *V, const kern_node *nd,
+RUNS_INL double cost_of(const kern_grid *K, const double *V, const kern_node *nd,
                              double thw, int32_t u)
 {
     double P, xc, yc, ux = 0.0, uy = 0.0;
@@ -130,20 +153,20 @@ typedef struct run {
 typedef struct node_c {
     double thw, Aw, At, eps, uv, ru, dv, tM;
     double hs; /* the next crossing: a position at index + hs */
+    int32_t iru; /* ru as an integer */
     int32_t itop, jtop; /* the last index on each axis (n - 1 or n - 2) */
 } node_c;
 
 /* Every cost of run R that can reach or tie the minimum, into (*best,
  * *arg): from its control nearest P's vertex outwards while the bound
  * dt P + V (or the cell minimum) is within the margins of *best. */
-static void scan_run(const kern_grid *K, const double *V, const double *L, const kern_runs_row *r,
+RUNS_INL void scan_run(const kern_grid *K, const double *V, const double *L, const kern_runs_row *r,
                      const kern_node *nd, const node_c *c, const run *R, double *best,
                      int32_t *arg)
 {
     const double v = L[R->k];
-    const double xc = c->ru < (double)R->a ? (double)R->a : c->ru > (double)R->e ? (double)R->e : c->ru;
+    const int32_t x0 = c->iru < R->a ? R->a : c->iru > R->e ? R->e : c->iru;
     int32_t y;
-    const int32_t x0 = (int32_t)xc;
     keep(cost_of(K, V, nd, c->thw, x0), x0, best, arg);
     for (y = x0 - 1; y >= R->a; y--) {
         const double d = (double)y - c->uv;
@@ -165,7 +188,7 @@ static void scan_run(const kern_grid *K, const double *V, const double *L, const
  * a crossing lies within eps of a control (or the model disagrees with
  * wl's exact index).  None past the clamped edge the index moves
  * towards. */
-static int32_t crossings(const node_c *c, double sg, int32_t i, int32_t top, double A,
+RUNS_INL int32_t crossings(const node_c *c, double sg, int32_t i, int32_t top, double A,
                          double ib, double g, int32_t wl, int32_t wh, int32_t *out, int *amb)
 {
     const int32_t room = sg > 0.0 ? top - i : i;
@@ -177,12 +200,12 @@ static int32_t crossings(const node_c *c, double sg, int32_t i, int32_t top, dou
         return 0;
     }
     while (n < room && x <= end) {
-        const double rn = ffloor(x + 0.5);
+        const double rn = fnear(x);
         if (n == KERN_RUNS_MAX || !(fabs(x - rn) > c->eps)) {
             *amb = 1;
             return n;
         }
-        out[n++] = (int32_t)(rn > x ? rn : rn + 1.0);
+        out[n++] = (int32_t)(rn + (double)(rn < x));
         x += g;
     }
     return n;
@@ -190,35 +213,68 @@ static int32_t crossings(const node_c *c, double sg, int32_t i, int32_t top, dou
 
 /* Run nr: controls [a, e] reading node or cell k; its bound, and the
  * first of the least bound in *m. */
-static inline void add_run(const node_c *c, const kern_runs_row *r, const double *L, run *runs,
-                           int32_t nr, int32_t a, int32_t e, int32_t k, double *lbm, int32_t *m)
+RUNS_INL void add_run(const node_c *c, const kern_runs_row *r, const double *L, run *runs,
+                      int32_t nr, int32_t a, int32_t e, int32_t k, double *lbm, double *lb2,
+                      int32_t *m)
 {
     run *R = &runs[nr];
-    const double xc = dmin(dmax(c->ru, (double)a), (double)e);
-    const double d = xc - c->uv;
+    const int32_t xc = c->iru < a ? a : c->iru > e ? e : c->iru;
+    const double d = (double)xc - c->uv;
     const double lb = c->dv + r->dc * (d * d) + L[k];
     const int lt = lb < *lbm;
     R->a = a;
     R->e = e;
     R->k = k;
     R->lb = lb;
+    /* the least and the second least */
+    *lb2 = lt ? *lbm : dmin(*lb2, lb);
     *lbm = lt ? lb : *lbm;
     *m = lt ? nr : *m;
 }
 
-int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
-                   const kern_node *nd, int32_t lo, int32_t hi, double Vlow,
-                   double *best, int32_t *arg)
+/* A node's set-up for the walk: its constants, the first cost b at
+ * control u, the walk's controls [wl, wh] and the exact indices of wl;
+ * ok = 0 where the search does not take the node.  In three steps
+ * (prep1, prep2, prep3) with selects rather than branches, so that a
+ * row's set-ups, each a chain of dependent operations and table reads,
+ * overlap step by step (kern_runs_rows). */
+typedef struct runs_prep {
+    node_c c;
+    double b, wl, wh, flo, fhi;
+    int32_t u, i0, j0, k0, i1, j1;
+    int ok;
+} runs_prep;
+
+typedef char runs_prep_fits[sizeof(runs_prep) <= KERN_RUNS_PREP ? 1 : -1];
+
+/* The cut of [wl, wh] around P's vertex to the controls where dt P + v
+ * can reach the cost b at control u (with the margins; u kept), where
+ * the cut is finite. */
+RUNS_INL void cut_by(const node_c *c, const kern_runs_row *r, double b, double v, double u,
+                          double top, double *wl, double *wh)
+{
+    const double t0 = b + 4e-12 * fabs(b) + c->tM;
+    const double rhs = ((t0 - v) - c->dv) + 1e-12 * (fabs(v) + fabs(c->dv));
+    const double rho = sqrt(dmax(rhs * r->idc, 0.0));
+    const double del = 1e-9 * ((1.0 + fabs(c->uv)) + rho) + c->eps;
+    const int cut = b < INFINITY && v > -INFINITY && rho - rho == 0.0;
+    const double l = dmin(fceil(clampc((c->uv - rho) - del, top)), u),
+                 h = dmax(ffloor(clampc((c->uv + rho) + del, top)), u);
+    *wl = cut ? dmax(*wl, l) : *wl;
+    *wh = cut ? dmin(*wh, h) : *wh;
+}
+
+/* Step 1: the constants, the controls surely in the box, and the first
+ * cost b at P's vertex clamped into them (+inf where there are none). */
+RUNS_INL void prep1(const kern_grid *K, const double *V, const kern_runs_row *r,
+                         const kern_node *nd, int32_t lo, int32_t hi, runs_prep *p)
 {
     const int nearest = K->interp == JDT_INTERP_NEAREST;
-    const double *L = nearest ? V : K->C;
     const double dt = K->dt, q0 = nd->q[0], q1 = nd->q[1], q2 = nd->q[2];
     const double alpha0 = (K->tau[0] - nd->a0) * nd->inv_a1;
     const double tmag = r->tmag + fabs(nd->a0);
-    run runs[KERN_RUNS_MAX];
+    const double top = (double)(K->nu - 1);
     node_c c;
-    double b, bst = INFINITY, top;
-    int32_t u, wl, wh, x, i, j, k, nr = 0, m = -1, t, ag = -1;
     c.thw = nd->th + nd->w * dt;
     c.Aw = (nd->w + dt * alpha0 - K->wmin) * K->ihw;
     c.At = (c.thw + K->half_dt2 * alpha0 - K->thmin) * K->ihth;
@@ -235,64 +291,106 @@ int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
         c.dv = dt * (q0 + av * (q1 + av * q2));
         c.tM = 1e-12 * (dt * ((fabs(q0) + fabs(q1) * A) + q2 * (A * A)));
     }
-    if (!(c.eps < 0.25 && fabs(c.uv) < 0x1p50 && c.tM - c.tM == 0.0 && c.dv - c.dv == 0.0 &&
-          c.Aw - c.Aw == 0.0 && c.At - c.At == 0.0))
-        return 0;
-    c.ru = ffloor(c.uv + 0.5);
+    p->ok = c.eps < 0.25 && fabs(c.uv) < 0x1p50 && c.tM - c.tM == 0.0 && c.dv - c.dv == 0.0 &&
+            c.Aw - c.Aw == 0.0 && c.At - c.At == 0.0;
+    c.ru = fnear(clampc(c.uv, top));
+    c.iru = (int32_t)c.ru;
     c.hs = nearest ? 0.5 * r->sg : r->sg > 0.0 ? 1.0 : 0.0;
     c.itop = K->nth - (nearest ? 1 : 2);
-    top = (double)(K->nu - 1);
     c.jtop = K->nw - (nearest ? 1 : 2);
-    wl = lo;
-    wh = hi;
     {
-        /* a first cost b at P's vertex, clamped into the controls surely
-         * in the box (positions in [0, n - 1] by more than eps); no control
-         * x where dt P(x) + Vlow exceeds it (with the margins) can reach
-         * the minimum */
         const double xw0 = (0.0 - c.Aw) * r->ibw, xw1 = ((double)(K->nw - 1) - c.Aw) * r->ibw;
         const double xt0 = (0.0 - c.At) * r->ibt, xt1 = ((double)(K->nth - 1) - c.At) * r->ibt;
         /* clamped into [-4, nu + 3], so that the conversions are exact */
         const double flo = clampc(dmax(dmin(xw0, xw1), dmin(xt0, xt1)) + c.eps, top);
         const double fhi = clampc(dmin(dmax(xw0, xw1), dmax(xt0, xt1)) - c.eps, top);
-        double blo = fceil(flo), bhi = ffloor(fhi);
-        blo = blo < (double)lo ? (double)lo : blo;
-        bhi = bhi > (double)hi ? (double)hi : bhi;
-        b = INFINITY;
-        u = lo;
-        if (blo <= bhi) {
-            const double c0 = c.ru < blo ? blo : c.ru > bhi ? bhi : c.ru;
-            u = (int32_t)c0;
-            b = cost_of(K, V, nd, c.thw, u);
-            keep(b, u, &bst, &ag);
-        }
-        if (b < INFINITY && Vlow > -INFINITY) {
-            const double t0 = b + 4e-12 * fabs(b) + c.tM;
-            const double rhs = ((t0 - Vlow) - c.dv) + 1e-12 * (fabs(Vlow) + fabs(c.dv));
-            const double rho = sqrt(dmax(rhs * r->idc, 0.0));
-            const double del = 1e-9 * ((1.0 + fabs(c.uv)) + rho) + c.eps;
-            if (rho - rho == 0.0) {
-                const double l = fceil(clampc((c.uv - rho) - del, top)),
-                             h = ffloor(clampc((c.uv + rho) + del, top));
-                if (l > (double)wl)
-                    wl = (int32_t)l;
-                if (h < (double)wh)
-                    wh = (int32_t)h;
-                if (u < wl)
-                    wl = u;
-                if (u > wh)
-                    wh = u;
-            }
-        }
-        /* the controls more than a control outside the surely-in-box ones
-         * are surely out of it */
-        {
-            const double l = fceil(flo - 1.0) - 1.0, h = ffloor(fhi + 1.0) + 1.0;
-            if (l > (double)wl)
-                wl = (int32_t)l;
-            if (h < (double)wh)
-                wh = (int32_t)h;
-        }
+        const double blo = dmax(fceil(flo), (double)lo), bhi = dmin(ffloor(fhi), (double)hi);
+        const double u = dmin(dmax(dmax(dmin(c.ru, bhi), blo), 0.0), top);
+        const double b0 = cost_of(K, V, nd, c.thw, (int32_t)u);
+        p->b = blo <= bhi ? b0 : INFINITY;
+        p->u = (int32_t)u;
+        p->flo = flo;
+        p->fhi = fhi;
+    }
+    p->c = c;
+}
+
+/* Step 2: no control x where dt P(x) + Vlow exceeds b (with the margins)
+ * can reach the minimum; nor one more than a control outside the
+ * controls surely in the box.  The exact indices of the walk's ends. */
+RUNS_INL void prep2(const kern_grid *K, const kern_node *nd, const kern_runs_row *r,
+                         int32_t lo, int32_t hi, double Vlow, runs_prep *p)
+{
+    const double top = (double)(K->nu - 1);
+    double wl = (double)lo, wh = (double)hi;
+    cut_by(&p->c, r, p->b, Vlow, (double)p->u, top, &wl, &wh);
+    wl = dmax(wl, fceil(p->flo - 1.0) - 1.0);
+    wh = dmin(wh, ffloor(p->fhi + 1.0) + 1.0);
+    p->wl = wl;
+    p->wh = wh;
+    p->k0 = key_of(K, nd, p->c.thw, (int32_t)dmin(dmax(wl, 0.0), top), &p->i0, &p->j0);
+    (void)key_of(K, nd, p->c.thw, (int32_t)dmin(dmax(wh, 0.0), top), &p->i1, &p->j1);
+}
+
+/* Step 3: a second cut where the band tables are (K->B).  The lookup's
+ * indices are monotone in the control, so every node that the controls
+ * [wl, wh] read lies in the rectangle of wl's and wh's indices (and the
+ * cells' far side, bilinear): V over it is at least the band tables'
+ * minimum over one band of rows and two windows of columns, as
+ * kernel_avx512.c band_low takes it. */
+RUNS_INL void prep3(const kern_grid *K, const kern_node *nd, const kern_runs_row *r,
+                         double Vlow, runs_prep *p)
+{
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
+    const double top = (double)(K->nu - 1);
+    const int32_t ia = p->i1 < p->i0 ? p->i1 : p->i0;
+    const int32_t ib = (p->i1 < p->i0 ? p->i0 : p->i1) + (nearest ? 0 : 1);
+    const int32_t ja = p->j1 < p->j0 ? p->j1 : p->j0;
+    const int32_t jb = (p->j1 < p->j0 ? p->j0 : p->j1) + (nearest ? 0 : 1);
+    const int narrow = jb - ja < 2 * KERN_BAND_NARROW;
+    const int32_t wd = narrow ? KERN_BAND_NARROW : KERN_BAND_COLS;
+    const int32_t j2 = jb - (wd - 1) > 0 ? jb - (wd - 1) : 0;
+    double wl = p->wl, wh = p->wh, vb;
+    if (!(K->B && p->b < INFINITY && wl < wh && ib - ia < K->brows &&
+          jb - ja < 2 * KERN_BAND_COLS))
+        return;
+    {
+        const double *B = narrow ? K->Bn : K->B;
+        vb = dmin(B[ia * K->nw + ja], B[ia * K->nw + j2]);
+    }
+    cut_by(&p->c, r, p->b, dmax(vb, Vlow), (double)p->u, top, &wl, &wh);
+    p->wh = wh;
+    if (wl > p->wl) {
+        p->wl = wl;
+        p->k0 = key_of(K, nd, p->c.thw, (int32_t)wl, &p->i0, &p->j0);
+    }
+}
+
+static inline void prep(const kern_grid *K, const double *V, const kern_runs_row *r,
+                        const kern_node *nd, int32_t lo, int32_t hi, double Vlow, runs_prep *p)
+{
+    prep1(K, V, r, nd, lo, hi, p);
+    prep2(K, nd, r, lo, hi, Vlow, p);
+    prep3(K, nd, r, Vlow, p);
+}
+
+/* The walk over a node's set-up p, into *best and *arg; 0 where the
+ * search does not take the node. */
+RUNS_INL int walk(const kern_grid *K, const double *V, const kern_runs_row *r,
+                const kern_node *nd, const runs_prep *p, double *best, int32_t *arg)
+{
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
+    const double *L = nearest ? V : K->C;
+    const node_c c = p->c;
+    const int32_t wl = (int32_t)p->wl, wh = (int32_t)p->wh;
+    run runs[KERN_RUNS_MAX];
+    double bst = INFINITY, lbm = INFINITY, lb2 = INFINITY;
+    int32_t x, i = p->i0, j = p->j0, k = p->k0, nr = 0, m = -1, t, ag = -1;
+    if (!p->ok)
+        return 0;
+    if (p->b < INFINITY) {
+        bst = p->b;
+        ag = p->u;
     }
     if (wl > wh) {
         *best = bst;
@@ -306,10 +404,8 @@ int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
     {
         int32_t cw[KERN_RUNS_MAX + 1], ct[KERN_RUNS_MAX + 1];
         int32_t nwc, ntc, pw = 0, pt = 0;
-        const int32_t sgi = r->sg > 0.0 ? 1 : -1;
+        const int32_t sgi = r->sg > 0.0 ? 1 : -1, sgn = sgi * K->nw;
         int amb = 0;
-        double lbm = INFINITY;
-        k = key_of(K, nd, c.thw, wl, &i, &j);
         nwc = crossings(&c, r->sg, j, c.jtop, c.Aw, r->ibw, r->gw, wl, wh, cw, &amb);
         ntc = crossings(&c, r->sg, i, c.itop, c.At, r->ibt, r->gt, wl, wh, ct, &amb);
         x = wl;
@@ -319,15 +415,14 @@ int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
                 const int32_t a = cw[pw], q = ct[pt];
                 const int32_t e1 = a < q ? a : q; /* the next run's first */
                 const int aw = a == e1, at = q == e1;
-                add_run(&c, r, L, runs, nr, x, e1 - 1, k, &lbm, &m);
+                add_run(&c, r, L, runs, nr, x, e1 - 1, k, &lbm, &lb2, &m);
                 nr++;
                 if (e1 > wh)
                     break;
                 pw += aw;
                 pt += at;
-                j += aw ? sgi : 0;
-                i += at ? sgi : 0;
-                k = i * K->nw + j;
+                k += aw ? sgi : 0;
+                k += at ? sgn : 0;
                 x = e1;
             }
         } else {
@@ -337,7 +432,7 @@ int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
                 if (ky != k) {
                     if (nr == KERN_RUNS_MAX)
                         return 0; /* beyond kern_runs_take's count: not expected */
-                    add_run(&c, r, L, runs, nr, x, y - 1, k, &lbm, &m);
+                    add_run(&c, r, L, runs, nr, x, y - 1, k, &lbm, &lb2, &m);
                     nr++;
                     x = y;
                     k = ky;
@@ -350,11 +445,63 @@ int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
          * is within the margins of the best cost so far (none where every
          * run reads +inf) */
         scan_run(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
-        for (t = 0; t < nr; t++)
-            if (t != m && runs[t].lb <= bst + 4e-12 * fabs(bst) + c.tM)
-                scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+        if (lb2 <= bst + 4e-12 * fabs(bst) + c.tM)
+            for (t = 0; t < nr; t++)
+                if (t != m && runs[t].lb <= bst + 4e-12 * fabs(bst) + c.tM)
+                    scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
     }
     *best = bst;
     *arg = ag;
     return 1;
+}
+
+RUNS_CLONES
+int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
+                   const kern_node *nd, int32_t lo, int32_t hi, double Vlow,
+                   double *best, int32_t *arg)
+{
+    runs_prep p;
+    prep(K, V, r, nd, lo, hi, Vlow, &p);
+    return walk(K, V, r, nd, &p, best, arg);
+}
+
+RUNS_CLONES
+void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,
+                    const kern_rows *R, double Vlow, double *best, int32_t *arg, void *work)
+{
+    runs_prep *p = (runs_prep *)work;
+    kern_node nd;
+    int32_t t;
+    nd.th = R->th;
+    nd.inv_a1 = R->inv_a1;
+    nd.inv_A1 = R->inv_A1;
+    nd.q[2] = R->q2;
+    /* every set-up first, step by step, so that their latencies overlap */
+    for (t = 0; t < R->n; t++) {
+        nd.w = R->w[t];
+        nd.a0 = R->a0[t];
+        nd.q[0] = R->q0[t];
+        nd.q[1] = R->q1[t];
+        prep1(K, V, r, &nd, R->lo[t], R->hi[t], &p[t]);
+    }
+    for (t = 0; t < R->n; t++) {
+        nd.w = R->w[t];
+        nd.a0 = R->a0[t];
+        prep2(K, &nd, r, R->lo[t], R->hi[t], Vlow, &p[t]);
+    }
+    for (t = 0; t < R->n; t++) {
+        nd.w = R->w[t];
+        nd.a0 = R->a0[t];
+        prep3(K, &nd, r, Vlow, &p[t]);
+    }
+    for (t = 0; t < R->n; t++) {
+        if (R->kind && R->kind[t] != 1)
+            continue;
+        nd.w = R->w[t];
+        nd.a0 = R->a0[t];
+        nd.q[0] = R->q0[t];
+        nd.q[1] = R->q1[t];
+        if (!walk(K, V, r, &nd, &p[t], &best[t], &arg[t]))
+            arg[t] = -2;
+    }
 }

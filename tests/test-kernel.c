@@ -739,12 +739,15 @@ static void rows_rounds(int nround, int edges)
                                       "nodes %.17g",
                                       round, band, isa, vm0, vr0);
                 }
-                if (isa == 0 && band >= 3) {
+                if (isa == 0 && band >= 1) {
                     /* the run search in scalar C (runs.c), node by node
                      * over the same intervals, with V's minimum as the
                      * first cut's bound (band 3) or none (band 4): the
                      * rule's result wherever it takes the node */
                     kern_runs_row rr;
+                    const double *C0 = K.C;
+                    /* bilinear: the cells' minima bound the runs */
+                    K.C = K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
                     kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
                     for (t = 0; t < n && rr.ok; t++) {
                         const kern_node nd = rows_node(&R, t);
@@ -764,6 +767,7 @@ static void rows_rounds(int nround, int edges)
                                          round, band, t, n, as, bs, b, bb);
                         sruns++;
                     }
+                    K.C = C0;
                 }
                 if (isa == 1) {
                     /* the same row with the AVX-512 kernel's own
