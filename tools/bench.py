@@ -34,9 +34,23 @@ def rss_kib(pid: int):
 
 # the fast path's kernel variants, as the environment selects them
 KERNEL_ENV = {"best": {}, "portable": {"JDT_KERNEL": "portable"},
+              "portable, block bound": {"JDT_KERNEL": "blocks"},
               "lanes, no bound": {"JDT_PRUNE": "0"},
               "lanes, band bound": {"JDT_KERNEL": "band"},
               "chunks": {"JDT_KERNEL": "nodes"}}
+
+
+def have_avx512() -> bool:
+    """Whether this CPU runs libjdt's AVX-512 kernels (F and DQ)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    flags = line.split()
+                    return "avx512f" in flags and "avx512dq" in flags
+    except OSError:
+        pass
+    return False
 
 
 def run_case(exe: str, args, out: Path, env=None) -> dict:
@@ -360,18 +374,23 @@ def main() -> int:
     pairs = nth * nw * (stages - 1) * nu
     # (interp, criterion, method, threads, kernel)
     cases = []
+    avx512 = have_avx512()
     for interp in ("nearest", "bilinear"):
         for crit in (("P1", "P2") if a.full else ("P1",)):
             for threads in (1, 2):
                 cases.append((interp, crit, "fast", threads, "best"))
-        cases.append((interp, "P1", "fast", 2, "portable"))
-        # on AVX-512 CPUs: the lane-a-node kernel without any bound, with
-        # the band bound alone (without the run search: the previous
-        # default), and the node-by-node chunk kernel; the best kernel
-        # elsewhere
-        cases.append((interp, "P1", "fast", 2, "lanes, no bound"))
-        cases.append((interp, "P1", "fast", 2, "lanes, band bound"))
-        cases.append((interp, "P1", "fast", 2, "chunks"))
+        # the portable kernel (the run search in scalar C) and its previous
+        # default (node_fast's block bound)
+        cases.append((interp, "P1", "fast", 2, "portable, block bound"))
+        if avx512:
+            # on AVX-512 CPUs: the portable kernel, the lane-a-node kernel
+            # without any bound, with the band bound alone (without the run
+            # search: the previous default), and the node-by-node chunk
+            # kernel (elsewhere each of them is the portable kernel, "best")
+            cases.append((interp, "P1", "fast", 2, "portable"))
+            cases.append((interp, "P1", "fast", 2, "lanes, no bound"))
+            cases.append((interp, "P1", "fast", 2, "lanes, band bound"))
+            cases.append((interp, "P1", "fast", 2, "chunks"))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
             cases.append((interp, "P1", "reference", 1, "best"))
@@ -401,7 +420,9 @@ def main() -> int:
                      == (i, c, m, t, k)), None)
 
     lines = [f"Grid {nth} x {nw} nodes x {stages} stages, {nu} controls "
-             f"({pairs:.3g} node-control pairs); one command, same machine.", "",
+             f"({pairs:.3g} node-control pairs); one command, same machine "
+             f"({'with' if avx512 else 'without'} AVX-512: the best kernel is "
+             f"{'the AVX-512 row kernel' if avx512 else 'the portable run search'}).", "",
              "| lookup | criterion | method | kernel | threads | wall (s) | pairs/s | "
              "vs reference (2 threads) | vs 1 thread | peak RssAnon (MiB) | peak RSS (MiB) |",
              "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
@@ -430,6 +451,7 @@ def main() -> int:
     print(text)
     (outdir / "bench.json").write_text(json.dumps(
         {"grid": {"theta3_n": nth, "dtheta3_n": nw, "tau3_n": nu, "stages": stages},
+         "avx512": avx512,
          "pairs": pairs, "results": results, "query": query, "numpy_peer": peer},
         indent=2) + "\n")
     (outdir / "bench.md").write_text(text + "\n")
