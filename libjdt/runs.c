@@ -182,6 +182,67 @@ RUNS_INL void scan_run(const kern_grid *K, const double *V, const double *L, con
     }
 }
 
+/* Bilinear: scan_run with a tighter bound than the cell's minimum.
+ * Along run R the successor stays in cell (i, j) and its real positions
+ * are affine in the control, so the blend of the four corners is a
+ * quadratic in the control, and so is dt P + blend: its least value over
+ * the run, less a margin M for the positions' rounding (eps of a control,
+ * times the corners' spread) and for the sums' (1e-12 of their terms),
+ * bounds every cost of the run.  The run is passed over where that bound
+ * exceeds the margins of *best, and a control is costed only where the
+ * quadratic at it, less M, is within them.  A cell with a corner at +inf
+ * keeps the cell minimum's bound (scan_run). */
+RUNS_INL void scan_cell(const kern_grid *K, const double *V, const double *L,
+                        const kern_runs_row *r, const kern_node *nd, const node_c *c,
+                        const run *R, double *best, int32_t *arg)
+{
+    const int32_t nw = K->nw, i = R->k / nw, j = R->k - i * nw;
+    const double *v0 = V + R->k;
+    const double v00 = v0[0], v01 = v0[1], v10 = v0[nw], v11 = v0[nw + 1];
+    const double vmax = dmax(dmax(v00, v01), dmax(v10, v11));
+    const double vmin = dmin(dmin(v00, v01), dmin(v10, v11));
+    double xm, h, fxm, fym, e1, e2, D, Bm, B1, B2, sv, A0, A1, A2, M, lo;
+    int32_t y;
+    if (!(vmax < INFINITY)) {
+        scan_run(K, V, L, r, nd, c, R, best, arg);
+        return;
+    }
+    /* about the run's middle xm, s = x - xm in [-h, h] */
+    xm = 0.5 * ((double)R->a + (double)R->e);
+    h = 0.5 * ((double)R->e - (double)R->a);
+    fxm = (c->At + r->bt * xm) - (double)i;
+    fym = (c->Aw + r->bw * xm) - (double)j;
+    e1 = v01 - v00;
+    e2 = v10 - v00;
+    D = (v11 - v10) - e1;
+    /* the blend v00 + e1 fy + e2 fx + D fx fy, with fx = fxm + bt s and
+     * fy = fym + bw s */
+    Bm = v00 + e1 * fym + e2 * fxm + D * (fxm * fym);
+    B1 = e1 * r->bw + e2 * r->bt + D * (fxm * r->bw + fym * r->bt);
+    B2 = D * (r->bt * r->bw);
+    /* plus dt P = dv + dc (s - sv)^2 */
+    sv = c->uv - xm;
+    A2 = r->dc + B2;
+    A1 = B1 - 2.0 * r->dc * sv;
+    A0 = (c->dv + Bm) + r->dc * (sv * sv);
+    M = 4.0 * (c->eps * (fabs(r->bw) + fabs(r->bt))) * (vmax - vmin) +
+        1e-12 * ((fabs(vmax) + fabs(c->dv)) + r->dc * (sv * sv + h * h) + fabs(B1) * h +
+                 fabs(B2) * (h * h) + fabs(A1) * h + fabs(A2) * (h * h));
+    if (A2 > 0.0) {
+        const double s0 = dmin(dmax((0.0 - A1) / (2.0 * A2), -h), h);
+        lo = A0 + s0 * (A1 + A2 * s0);
+    } else {
+        lo = dmin(A0 - h * (A1 - A2 * h), A0 + h * (A1 + A2 * h));
+    }
+    if (lo - M > *best + 4e-12 * fabs(*best) + c->tM)
+        return;
+    for (y = R->a; y <= R->e; y++) {
+        const double sy = (double)y - xm;
+        if (A0 + sy * (A1 + A2 * sy) - M <= *best + 4e-12 * fabs(*best) + c->tM)
+            keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
+    }
+}
+
 /* The crossings of one axis from index i (offset A, 1/slope ib, g
  * controls apart) in the walk [wl, wh]: the first control past each
  * into out (at most KERN_RUNS_MAX), their count returned; *amb set where
@@ -444,11 +505,17 @@ RUNS_INL int walk(const kern_grid *K, const double *V, const kern_runs_row *r,
         /* the run of the least bound first, then every run whose bound
          * is within the margins of the best cost so far (none where every
          * run reads +inf) */
-        scan_run(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
+        if (nearest)
+            scan_run(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
+        else
+            scan_cell(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
         if (lb2 <= bst + 4e-12 * fabs(bst) + c.tM)
             for (t = 0; t < nr; t++)
                 if (t != m && runs[t].lb <= bst + 4e-12 * fabs(bst) + c.tM)
-                    scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+                    if (nearest)
+                        scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+                    else
+                        scan_cell(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
     }
     *best = bst;
     *arg = ag;
