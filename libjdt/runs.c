@@ -509,13 +509,16 @@ RUNS_INL int walk(const kern_grid *K, const double *V, const kern_runs_row *r,
             scan_run(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
         else
             scan_cell(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
-        if (lb2 <= bst + 4e-12 * fabs(bst) + c.tM)
-            for (t = 0; t < nr; t++)
-                if (t != m && runs[t].lb <= bst + 4e-12 * fabs(bst) + c.tM)
-                    if (nearest)
-                        scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
-                    else
-                        scan_cell(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+        if (lb2 <= bst + 4e-12 * fabs(bst) + c.tM) {
+            for (t = 0; t < nr; t++) {
+                if (t == m || runs[t].lb > bst + 4e-12 * fabs(bst) + c.tM)
+                    continue;
+                if (nearest)
+                    scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+                else
+                    scan_cell(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
+            }
+        }
     }
     *best = bst;
     *arg = ag;
