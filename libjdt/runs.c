@@ -33,6 +33,7 @@
  */
 #include "internal.h"
 
+#include <float.h>
 #include <math.h>
 
 /* Compiled for AVX2 and the baseline ISA where GCC or Clang support
@@ -51,25 +52,33 @@
 #endif
 /* floor and ceil of |x| < 2^51 without a call or a branch (ceil and
  * floor are libm calls on baseline x86-64, and a branch on their
- * rounding is taken at random): the nearest integer by the sum with
- * 1.5 2^52 (exact in round-to-nearest, which the library keeps), then a
- * step where it lies on the wrong side */
-static inline double fnear(double x)
-{
-    return (x + 0x1.8p52) - 0x1.8p52;
-}
-
+ * rounding is taken at random): the sum with 1.5 2^52 rounds x to an
+ * integer next to it (the nearest in round-to-nearest, a neighbour in any
+ * rounding mode), then a step where that lies on the wrong side.  Where
+ * doubles are evaluated in a wider format (FLT_EVAL_METHOD not 0), libm's. */
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
 static inline double ffloor(double x)
 {
-    const double r = fnear(x);
+    const double r = (x + 0x1.8p52) - 0x1.8p52;
     return r - (double)(r > x);
 }
 
 static inline double fceil(double x)
 {
-    const double r = fnear(x);
+    const double r = (x + 0x1.8p52) - 0x1.8p52;
     return r + (double)(r < x);
 }
+#else
+static inline double ffloor(double x)
+{
+    return floor(x);
+}
+
+static inline double fceil(double x)
+{
+    return ceil(x);
+}
+#endif
 
 static inline double dmin(double a, double b)
 {
@@ -108,7 +117,8 @@ void kern_runs_row_init(const kern_grid *K, double inv_a1, double q2, kern_runs_
     r->mt = (3.0 * (fabs(K->thmin) + fabs(K->thmax)) + 2.0 * wabs * K->dt) * K->ihth +
             (double)K->nth;
     r->tmag = fabs(K->tau[0]) + fabs(K->tau[K->nu - 1]);
-    r->ok = isfinite(r->bw) && isfinite(r->bt) && r->bw != 0.0 && r->bt != 0.0 &&
+    r->ok = (K->interp == JDT_INTERP_NEAREST || K->C) && isfinite(r->bw) && isfinite(r->bt) &&
+            r->bw != 0.0 && r->bt != 0.0 &&
             kern_runs_take(fabs(r->bw) + fabs(r->bt), K->nu) && r->dc > 0x1p-1000 &&
             r->dc < INFINITY && isfinite(r->idc) && isfinite(r->a1) && isfinite(r->iq2);
 }
@@ -238,7 +248,8 @@ RUNS_INL void scan_cell(const kern_grid *K, const double *V, const double *L,
         return;
     for (y = R->a; y <= R->e; y++) {
         const double sy = (double)y - xm;
-        if (A0 + sy * (A1 + A2 * sy) - M <= *best + 4e-12 * fabs(*best) + c->tM)
+        /* a NaN bound keeps the control */
+        if (!(A0 + sy * (A1 + A2 * sy) - M > *best + 4e-12 * fabs(*best) + c->tM))
             keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
     }
 }
@@ -261,12 +272,12 @@ RUNS_INL int32_t crossings(const node_c *c, double sg, int32_t i, int32_t top, d
         return 0;
     }
     while (n < room && x <= end) {
-        const double rn = fnear(x);
-        if (n == KERN_RUNS_MAX || !(fabs(x - rn) > c->eps)) {
+        const double fl = ffloor(x);
+        if (n == KERN_RUNS_MAX || !(x - fl > c->eps && (fl + 1.0) - x > c->eps)) {
             *amb = 1;
             return n;
         }
-        out[n++] = (int32_t)(rn + (double)(rn < x));
+        out[n++] = (int32_t)fl + 1;
         x += g;
     }
     return n;
@@ -354,7 +365,7 @@ RUNS_INL void prep1(const kern_grid *K, const double *V, const kern_runs_row *r,
     }
     p->ok = c.eps < 0.25 && fabs(c.uv) < 0x1p50 && c.tM - c.tM == 0.0 && c.dv - c.dv == 0.0 &&
             c.Aw - c.Aw == 0.0 && c.At - c.At == 0.0;
-    c.ru = fnear(clampc(c.uv, top));
+    c.ru = ffloor(clampc(c.uv, top) + 0.5);
     c.iru = (int32_t)c.ru;
     c.hs = nearest ? 0.5 * r->sg : r->sg > 0.0 ? 1.0 : 0.0;
     c.itop = K->nth - (nearest ? 1 : 2);
@@ -548,6 +559,8 @@ void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,
     nd.q[2] = R->q2;
     /* every set-up first, step by step, so that their latencies overlap */
     for (t = 0; t < R->n; t++) {
+        if (R->kind && R->kind[t] != 1)
+            continue;
         nd.w = R->w[t];
         nd.a0 = R->a0[t];
         nd.q[0] = R->q0[t];
@@ -555,11 +568,15 @@ void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,
         prep1(K, V, r, &nd, R->lo[t], R->hi[t], &p[t]);
     }
     for (t = 0; t < R->n; t++) {
+        if (R->kind && R->kind[t] != 1)
+            continue;
         nd.w = R->w[t];
         nd.a0 = R->a0[t];
         prep2(K, &nd, r, R->lo[t], R->hi[t], Vlow, &p[t]);
     }
     for (t = 0; t < R->n; t++) {
+        if (R->kind && R->kind[t] != 1)
+            continue;
         nd.w = R->w[t];
         nd.a0 = R->a0[t];
         prep3(K, &nd, r, Vlow, &p[t]);

@@ -357,21 +357,23 @@ START_TEST(scratch_mapping_same_bytes)
     DIR *d;
     struct dirent *de;
     int files = 0, m;
-    /* the defaults, and the run search with and without the band bound
-     * (bilinear: with the cell minima), on the paper's grid shape and on a
-     * coarse one where the run search takes rows */
-    static const char *const kern[3] = {NULL, "both", "runs"};
+    /* the defaults, the run search with and without the band bound
+     * (bilinear: with the cell minima), and the portable kernel (the run
+     * search in scalar C, with the band tables and the cell minima), on the
+     * paper's grid shape and on a coarse one where the run search takes
+     * rows */
+    static const char *const kern[4] = {NULL, "both", "runs", "portable"};
     snprintf(pa, sizeof pa, "%s/mem.jdtp", tmpdir);
     snprintf(pb, sizeof pb, "%s/map.jdtp", tmpdir);
-    for (m = 0; m < 6; m++) {
+    for (m = 0; m < 8; m++) {
         jdt_problem_preset(&p, "paper", NULL);
-        p.grid.theta3.n = m < 3 ? 741 : 149;
-        p.grid.dtheta3.n = m < 3 ? 101 : 21;
+        p.grid.theta3.n = m < 4 ? 741 : 149;
+        p.grid.dtheta3.n = m < 4 ? 101 : 21;
         p.grid.stages = 12;
         p.terminal_tol = 1.0;
         unsetenv("JDT_KERNEL");
-        if (kern[m % 3])
-            setenv("JDT_KERNEL", kern[m % 3], 1);
+        if (kern[m % 4])
+            setenv("JDT_KERNEL", kern[m % 4], 1);
         unsetenv("JDT_SCRATCH_MIN");
         ck_assert_int_eq(jdt_solve(&p, pa, NULL, NULL, NULL), JDT_OK);
         setenv("JDT_SCRATCH_MIN", "1", 1);
@@ -382,7 +384,7 @@ START_TEST(scratch_mapping_same_bytes)
         ck_assert_int_eq(test_read_file(pb, &b, &lb), 0);
         ck_assert_msg(la == lb && memcmp(a, b, (size_t)la) == 0,
                       "grid %d, kernel %s: the scratch mapping changes the bytes",
-                      m / 3, kern[m % 3] ? kern[m % 3] : "default");
+                      m / 4, kern[m % 4] ? kern[m % 4] : "default");
         free(a);
         free(b);
     }

@@ -15,6 +15,7 @@
 #include "internal.h"
 
 #include <check.h>
+#include <fenv.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -534,6 +535,7 @@ static void rows_rounds(int nround, int edges)
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0,
         own = 0, sruns = 0, sruns_left = 0;
+    long long sruns_edge = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
               inbox_m = 0, surv_m = 0, edge = 0;
     for (round = 0; round < nround; round++) {
@@ -742,31 +744,59 @@ static void rows_rounds(int nround, int edges)
                 if (isa == 0 && band >= 1) {
                     /* the run search in scalar C (runs.c), node by node
                      * over the same intervals, with V's minimum as the
-                     * first cut's bound (band 3) or none (band 4): the
-                     * rule's result wherever it takes the node */
+                     * first cut's bound (bands 1 to 3; with the band
+                     * tables in 1 and 2, as dp.c runs it) or none (band
+                     * 4), and the row through kern_runs_rows, dp.c's entry
+                     * point: the rule's result wherever it takes the node;
+                     * odd rounds round downwards (rule and search alike),
+                     * which the search's own roundings must not depend on */
+                    static double pw[NMAX * KERN_RUNS_PREP / sizeof(double)];
                     kern_runs_row rr;
                     const double *C0 = K.C;
+                    const double vl = band == 4 ? -INFINITY : K.Vmin;
+                    double rb[NMAX];
+                    int32_t ra[NMAX];
+                    const int down = round & 1;
                     /* bilinear: the cells' minima bound the runs */
                     K.C = K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
+                    if (down)
+                        fesetround(FE_DOWNWARD);
                     kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
+                    if (rr.ok) {
+                        for (t = 0; t < n; t++)
+                            ra[t] = -7;
+                        kern_runs_rows(&K, V, &rr, &R, vl, rb, ra, pw);
+                    }
                     for (t = 0; t < n && rr.ok; t++) {
                         const kern_node nd = rows_node(&R, t);
                         double bs = -7.0, bb;
                         int32_t as = -7, b;
                         if (R.kind && kind[t] != 1)
                             continue;
-                        if (!kern_runs_node(&K, V, &rr, &nd, lo[t], hi[t],
-                                            band == 3 ? K.Vmin : -INFINITY, &bs, &as)) {
+                        b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
+                        if (ra[t] != -2 && !(ra[t] == b && memcmp(&rb[t], &bb, sizeof bb) == 0)) {
+                            fesetround(FE_TONEAREST);
+                            ck_abort_msg("round %d band %d node %d of %d, scalar run search's "
+                                         "row: index %d cost %.17g, rule %d %.17g",
+                                         round, band, t, n, ra[t], rb[t], b, bb);
+                        }
+                        if (!kern_runs_node(&K, V, &rr, &nd, lo[t], hi[t], vl, &bs, &as)) {
                             sruns_left++;
                             continue;
                         }
-                        b = oracle(&K, V, &nd, lo[t], hi[t], &bb);
-                        if (!(as == b && memcmp(&bs, &bb, sizeof bb) == 0))
+                        if (!(as == b && memcmp(&bs, &bb, sizeof bb) == 0)) {
+                            fesetround(FE_TONEAREST);
                             ck_abort_msg("round %d band %d node %d of %d, scalar run search: "
-                                         "index %d cost %.17g, rule %d %.17g",
-                                         round, band, t, n, as, bs, b, bb);
+                                         "index %d cost %.17g, rule %d %.17g%s",
+                                         round, band, t, n, as, bs, b, bb,
+                                         down ? " (rounding downwards)" : "");
+                        }
                         sruns++;
+                        if (edges == 1 && band == 3)
+                            sruns_edge += edge_controls(&K, &nd, lo[t], hi[t]);
                     }
+                    if (down)
+                        fesetround(FE_TONEAREST);
                     K.C = C0;
                 }
                 if (isa == 1) {
@@ -879,7 +909,14 @@ static void rows_rounds(int nround, int edges)
     ck_assert_int_gt(checked, nround * 3);
     fprintf(stderr, "kernel: the scalar run search takes %d row nodes (%d left to the "
                     "caller)\n", sruns, sruns_left);
-    ck_assert_int_gt(sruns, nround);
+    ck_assert_int_gt(sruns, nround * 10);
+    if (edges == 1) {
+        /* on every machine: the rows do put controls a rounding away
+         * from a change of node or cell */
+        fprintf(stderr, "kernel: %lld controls of the scalar search's rows a rounding away "
+                        "from a change of node or cell\n", sruns_edge);
+        ck_assert_int_gt(sruns_edge, nround);
+    }
     if (kern_isa() == KERN_ISA_AVX512)
         ck_assert_int_gt(own, nround * 3);
     if (edges == 2) {
