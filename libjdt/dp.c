@@ -414,6 +414,46 @@ static void row_node(const dp_ctx *c, const dp_scratch *sc, int32_t j,
     n->q[1] = sc->q1[j];
 }
 
+/* Node j of a row that a row kernel leaves: +inf and -1 where no
+ * control reaches the box (kind 0), the reference loop where the node is
+ * degenerate (kind 2), node_fast where the scalar run search leaves it
+ * (kind 1). */
+static void row_rest(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
+                     const dp_node *n0, int32_t j, double *V, int16_t *ctrl)
+{
+    dp_node n = *n0;
+    double best = INFINITY;
+    int32_t arg = -1;
+    if (sc->kind[j] != 0) {
+        row_node(c, sc, j, &n);
+        if (sc->kind[j] == 1)
+            node_fast(c, Vnext, &n, sc->cost, &best, &arg);
+        else
+            node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
+    }
+    V[j] = best;
+    ctrl[j] = (int16_t)arg;
+}
+
+/* The common part of a row's kern_rows: its state, its nodes' w, a0,
+ * q0, q1 and the scratch's intervals and kinds. */
+static void row_load(const dp_ctx *c, const dp_scratch *sc, const dp_node *n0, kern_rows *R)
+{
+    memset(R, 0, sizeof *R);
+    R->th = n0->th;
+    R->inv_a1 = n0->inv_a1;
+    R->inv_A1 = n0->inv_A1;
+    R->q2 = n0->q[2];
+    R->w = c->wnode;
+    R->a0 = sc->a0;
+    R->q0 = sc->q0;
+    R->q1 = sc->q1;
+    R->lo = sc->lo;
+    R->hi = sc->hi;
+    R->kind = sc->kind;
+    R->n = c->nw;
+}
+
 /* The row's nodes through kern_rows_scan (a lane a node): their
  * intervals in one pass (kern_intervals, node_interval's operations),
  * degenerate nodes by the reference loop. */
@@ -422,18 +462,7 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
 {
     kern_rows R;
     int32_t j;
-    R.th = n0->th;
-    R.inv_a1 = n0->inv_a1;
-    R.inv_A1 = n0->inv_A1;
-    R.q2 = n0->q[2];
-    R.w = c->wnode;
-    R.a0 = sc->a0;
-    R.q0 = sc->q0;
-    R.q1 = sc->q1;
-    R.lo = sc->lo;
-    R.hi = sc->hi;
-    R.kind = sc->kind;
-    R.n = c->nw;
+    row_load(c, sc, n0, &R);
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
     R.vmin = NULL;
     R.rwork = sc->rwork;
@@ -463,23 +492,10 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
         }
     }
     for (j = 0; j < c->nw; j++) {
-        if (sc->kind[j] == 1) {
+        if (sc->kind[j] == 1)
             ctrl[j] = (int16_t)sc->arg[j];
-        } else if (sc->kind[j] == 0) {
-            V[j] = INFINITY;
-            ctrl[j] = -1;
-        } else {
-            dp_node n = *n0;
-            double best = INFINITY;
-            int32_t arg = -1;
-            n.w = c->wnode[j];
-            n.a0 = sc->a0[j];
-            n.q[0] = sc->q0[j];
-            n.q[1] = sc->q1[j];
-            node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
-            V[j] = best;
-            ctrl[j] = (int16_t)arg;
-        }
+        else
+            row_rest(c, Vnext, sc, n0, j, V, ctrl);
     }
 }
 
@@ -492,39 +508,15 @@ static void sruns_row(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
 {
     kern_rows R;
     int32_t j;
-    memset(&R, 0, sizeof R);
-    R.th = n0->th;
-    R.inv_a1 = n0->inv_a1;
-    R.inv_A1 = n0->inv_A1;
-    R.q2 = n0->q[2];
-    R.w = c->wnode;
-    R.a0 = sc->a0;
-    R.q0 = sc->q0;
-    R.q1 = sc->q1;
-    R.lo = sc->lo;
-    R.hi = sc->hi;
-    R.kind = sc->kind;
-    R.n = c->nw;
+    row_load(c, sc, n0, &R);
     kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
     kern_runs_rows(&c->kg, Vnext, r, &R, c->vmin, sc->best, sc->arg, sc->prep);
     for (j = 0; j < c->nw; j++) {
         if (sc->kind[j] == 1 && sc->arg[j] != -2) {
             V[j] = sc->best[j];
             ctrl[j] = (int16_t)sc->arg[j];
-        } else if (sc->kind[j] == 0) {
-            V[j] = INFINITY;
-            ctrl[j] = -1;
         } else {
-            dp_node n = *n0;
-            double best = INFINITY;
-            int32_t arg = -1;
-            row_node(c, sc, j, &n);
-            if (sc->kind[j] == 1)
-                node_fast(c, Vnext, &n, sc->cost, &best, &arg);
-            else
-                node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
-            V[j] = best;
-            ctrl[j] = (int16_t)arg;
+            row_rest(c, Vnext, sc, n0, j, V, ctrl);
         }
     }
 }

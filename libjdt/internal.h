@@ -307,6 +307,18 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
  * not strictly convex: the reference loop scans it). */
 void kern_intervals(const kern_grid *K, const kern_rows *R, const double *a0v,
                     int32_t n, int32_t *lo, int32_t *hi, int32_t *kind);
+/* Node t of row R as a kern_node. */
+static inline void kern_rows_node(const kern_rows *R, int32_t t, kern_node *nd)
+{
+    nd->th = R->th;
+    nd->inv_a1 = R->inv_a1;
+    nd->inv_A1 = R->inv_A1;
+    nd->q[2] = R->q2;
+    nd->w = R->w[t];
+    nd->a0 = R->a0[t];
+    nd->q[0] = R->q0[t];
+    nd->q[1] = R->q1[t];
+}
 /* kern_intervals' test of the row itself: 1/a1 finite, q2 > 0 and
  * finite (where it fails every node is of kind 2). */
 static inline int kern_row_ok(const kern_rows *R)

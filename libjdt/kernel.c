@@ -331,17 +331,10 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
         return;
     }
 #endif
-    nd.th = R->th;
-    nd.inv_a1 = R->inv_a1;
-    nd.inv_A1 = R->inv_A1;
-    nd.q[2] = R->q2;
     for (t = 0; t < R->n; t++) {
         if (R->kind && R->kind[t] != 1)
             continue;
-        nd.w = R->w[t];
-        nd.a0 = R->a0[t];
-        nd.q[0] = R->q0[t];
-        nd.q[1] = R->q1[t];
+        kern_rows_node(R, t, &nd);
         arg[t] = kern_scan(K, V, &nd, R->lo[t], R->hi[t], out, &best[t]);
     }
     if (R->vmin)

@@ -553,42 +553,27 @@ void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,
     runs_prep *p = (runs_prep *)work;
     kern_node nd;
     int32_t t;
-    nd.th = R->th;
-    nd.inv_a1 = R->inv_a1;
-    nd.inv_A1 = R->inv_A1;
-    nd.q[2] = R->q2;
-    /* every set-up first, step by step, so that their latencies overlap */
-    for (t = 0; t < R->n; t++) {
-        if (R->kind && R->kind[t] != 1)
-            continue;
-        nd.w = R->w[t];
-        nd.a0 = R->a0[t];
-        nd.q[0] = R->q0[t];
-        nd.q[1] = R->q1[t];
-        prep1(K, V, r, &nd, R->lo[t], R->hi[t], &p[t]);
-    }
-    for (t = 0; t < R->n; t++) {
-        if (R->kind && R->kind[t] != 1)
-            continue;
-        nd.w = R->w[t];
-        nd.a0 = R->a0[t];
-        prep2(K, &nd, r, R->lo[t], R->hi[t], Vlow, &p[t]);
-    }
-    for (t = 0; t < R->n; t++) {
-        if (R->kind && R->kind[t] != 1)
-            continue;
-        nd.w = R->w[t];
-        nd.a0 = R->a0[t];
-        prep3(K, &nd, r, Vlow, &p[t]);
-    }
-    for (t = 0; t < R->n; t++) {
-        if (R->kind && R->kind[t] != 1)
-            continue;
-        nd.w = R->w[t];
-        nd.a0 = R->a0[t];
-        nd.q[0] = R->q0[t];
-        nd.q[1] = R->q1[t];
-        if (!walk(K, V, r, &nd, &p[t], &best[t], &arg[t]))
-            arg[t] = -2;
-    }
+    /* every set-up first, step by step, so that their latencies overlap;
+     * then the walks */
+    for (t = 0; t < R->n; t++)
+        if (!R->kind || R->kind[t] == 1) {
+            kern_rows_node(R, t, &nd);
+            prep1(K, V, r, &nd, R->lo[t], R->hi[t], &p[t]);
+        }
+    for (t = 0; t < R->n; t++)
+        if (!R->kind || R->kind[t] == 1) {
+            kern_rows_node(R, t, &nd);
+            prep2(K, &nd, r, R->lo[t], R->hi[t], Vlow, &p[t]);
+        }
+    for (t = 0; t < R->n; t++)
+        if (!R->kind || R->kind[t] == 1) {
+            kern_rows_node(R, t, &nd);
+            prep3(K, &nd, r, Vlow, &p[t]);
+        }
+    for (t = 0; t < R->n; t++)
+        if (!R->kind || R->kind[t] == 1) {
+            kern_rows_node(R, t, &nd);
+            if (!walk(K, V, r, &nd, &p[t], &best[t], &arg[t]))
+                arg[t] = -2;
+        }
 }
