@@ -414,10 +414,9 @@ static void row_node(const dp_ctx *c, const dp_scratch *sc, int32_t j,
     n->q[1] = sc->q1[j];
 }
 
-/* Node j of a row that a row kernel leaves: +inf and -1 where no
- * control reaches the box (kind 0), the reference loop where the node is
- * degenerate (kind 2), node_fast where the scalar run search leaves it
- * (kind 1). */
+/* Node j of a row that the row kernel does not scan: +inf and -1 where
+ * no control reaches the box (kind 0), the reference loop where the node
+ * is degenerate (kind 2). */
 static void row_rest(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
                      const dp_node *n0, int32_t j, double *V, int16_t *ctrl)
 {
@@ -426,10 +425,7 @@ static void row_rest(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
     int32_t arg = -1;
     if (sc->kind[j] != 0) {
         row_node(c, sc, j, &n);
-        if (sc->kind[j] == 1)
-            node_fast(c, Vnext, &n, sc->cost, &best, &arg);
-        else
-            node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
+        node_scan(c, Vnext, &n, 0, c->nu - 1, 0, &best, &arg);
     }
     V[j] = best;
     ctrl[j] = (int16_t)arg;
@@ -500,23 +496,31 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
 }
 
 /* A row through the run search in scalar C (runs.c), which the row r
- * takes: the nodes' intervals in one pass (kern_intervals), then the
- * search; a node of kind 0 gets +inf and -1, one of kind 2 (degenerate)
- * the reference loop, one the search leaves node_fast. */
+ * takes; a node the search leaves (degenerate ones among them) goes to
+ * node_fast. */
 static void sruns_row(const dp_ctx *c, const double *Vnext, const dp_scratch *sc,
                       const dp_node *n0, const kern_runs_row *r, double *V, int16_t *ctrl)
 {
     kern_rows R;
     int32_t j;
     row_load(c, sc, n0, &R);
-    kern_intervals(&c->kg, &R, sc->a0, c->nwp, sc->lo, sc->hi, sc->kind);
+    /* no intervals: the search takes each node's in-box controls from its
+     * own positions (runs.c prep2) */
+    R.lo = R.hi = R.kind = NULL;
     kern_runs_rows(&c->kg, Vnext, r, &R, c->vmin, sc->best, sc->arg, sc->prep);
     for (j = 0; j < c->nw; j++) {
-        if (sc->kind[j] == 1 && sc->arg[j] != -2) {
+        if (sc->arg[j] != -2) {
             V[j] = sc->best[j];
             ctrl[j] = (int16_t)sc->arg[j];
         } else {
-            row_rest(c, Vnext, sc, n0, j, V, ctrl);
+            /* node_fast takes a degenerate node to the reference loop */
+            dp_node n = *n0;
+            double best = INFINITY;
+            int32_t arg = -1;
+            row_node(c, sc, j, &n);
+            node_fast(c, Vnext, &n, sc->cost, &best, &arg);
+            V[j] = best;
+            ctrl[j] = (int16_t)arg;
         }
     }
 }

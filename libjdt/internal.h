@@ -636,8 +636,11 @@ int kern_runs_node(const kern_grid *K, const double *V, const kern_runs_row *r,
                    const kern_node *nd, int32_t lo, int32_t hi, double Vlow,
                    double *best, int32_t *arg);
 /* kern_runs_node for the nodes of R (kern_rows: with kind set, those of
- * kind 1; lo, hi set), every set-up first, then every walk; a node the
- * search does not take gets arg[t] = -2 (best[t] unset) for the caller.
+ * kind 1; with lo and hi NULL, over every control: the search then takes
+ * the in-box ones from the node's own positions, every in-box control
+ * lying within eps of where its real positions are in the box), every
+ * set-up first, then every walk; a node the search does not take gets
+ * arg[t] = -2 (best[t] unset) for the caller.
  * work: KERN_RUNS_PREP bytes a node. */
 #define KERN_RUNS_PREP 192
 void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,

@@ -558,12 +558,12 @@ void kern_runs_rows(const kern_grid *K, const double *V, const kern_runs_row *r,
     for (t = 0; t < R->n; t++)
         if (!R->kind || R->kind[t] == 1) {
             kern_rows_node(R, t, &nd);
-            prep1(K, V, r, &nd, R->lo[t], R->hi[t], &p[t]);
+            prep1(K, V, r, &nd, R->lo ? R->lo[t] : 0, R->hi ? R->hi[t] : K->nu - 1, &p[t]);
         }
     for (t = 0; t < R->n; t++)
         if (!R->kind || R->kind[t] == 1) {
             kern_rows_node(R, t, &nd);
-            prep2(K, &nd, r, R->lo[t], R->hi[t], Vlow, &p[t]);
+            prep2(K, &nd, r, R->lo ? R->lo[t] : 0, R->hi ? R->hi[t] : K->nu - 1, Vlow, &p[t]);
         }
     for (t = 0; t < R->n; t++)
         if (!R->kind || R->kind[t] == 1) {

@@ -534,7 +534,7 @@ static void rows_rounds(int nround, int edges)
         tau[NU], out[NU];
     double *const B = BB, *const Bn = BB + NTH * NW;
     int round, checked = 0, ties = 0, pruned = 0, runs_rows = 0, near_rows = 0, curved = 0,
-        own = 0, sruns = 0, sruns_left = 0;
+        own = 0, sruns = 0, sruns_left = 0, sruns_all = 0;
     long long sruns_edge = 0;
     long long inbox_w = 0, surv_w = 0, inbox_r = 0, surv_r = 0, inbox_a = 0, surv_a = 0,
               inbox_m = 0, surv_m = 0, edge = 0;
@@ -767,6 +767,35 @@ static void rows_rounds(int nround, int edges)
                             ra[t] = -7;
                         kern_runs_rows(&K, V, &rr, &R, vl, rb, ra, pw);
                     }
+                    if (rr.ok) {
+                        /* and the row over every control, as dp.c passes
+                         * it (lo, hi and kind NULL): the search takes the
+                         * in-box controls from the nodes' own positions */
+                        kern_rows R3 = R;
+                        double rb3[NMAX];
+                        int32_t ra3[NMAX];
+                        R3.lo = R3.hi = R3.kind = NULL;
+                        kern_runs_rows(&K, V, &rr, &R3, vl, rb3, ra3, pw);
+                        for (t = 0; t < n; t++) {
+                            const kern_node nd = rows_node(&R, t);
+                            double bb;
+                            /* the rule over every control, as the
+                             * reference loop takes them */
+                            const int32_t b = oracle(&K, V, &nd, 0, NU - 1, &bb);
+                            if (ra3[t] == -2) {
+                                sruns_left++;
+                                continue;
+                            }
+                            if (!(ra3[t] == b && memcmp(&rb3[t], &bb, sizeof bb) == 0)) {
+                                fesetround(FE_TONEAREST);
+                                ck_abort_msg("round %d band %d node %d of %d, scalar run "
+                                             "search's row over every control: index %d cost "
+                                             "%.17g, rule %d %.17g",
+                                             round, band, t, n, ra3[t], rb3[t], b, bb);
+                            }
+                            sruns_all++;
+                        }
+                    }
                     for (t = 0; t < n && rr.ok; t++) {
                         const kern_node nd = rows_node(&R, t);
                         double bs = -7.0, bb;
@@ -907,9 +936,11 @@ static void rows_rounds(int nround, int edges)
                     "intervals' controls survive the bound\n",
             checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
-    fprintf(stderr, "kernel: the scalar run search takes %d row nodes (%d left to the "
-                    "caller)\n", sruns, sruns_left);
+    fprintf(stderr, "kernel: the scalar run search takes %d row nodes over their intervals "
+                    "and %d over every control (%d left to the caller)\n", sruns, sruns_all,
+            sruns_left);
     ck_assert_int_gt(sruns, nround * 10);
+    ck_assert_int_gt(sruns_all, nround * 10);
     if (edges == 1) {
         /* on every machine: the rows do put controls a rounding away
          * from a change of node or cell */
