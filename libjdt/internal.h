@@ -563,42 +563,46 @@ static inline double lookup_cost(const double *V, const jdt_axis *ath, double ht
 static inline int kern_successor(const kern_grid *K, const kern_node *nd, double thw,
                                  int32_t u, double *P, double *xc, double *yc)
 {
+    /* the bounds read unconditionally, so that the selects below are
+     * if-converted (a load under a condition is not) */
+    const double thmin = K->thmin, thmax = K->thmax, wmin = K->wmin, wmax = K->wmax;
     const double alpha = (K->tau[u] - nd->a0) * nd->inv_a1;
     const double th2 = thw + alpha * K->half_dt2;
     const double w2 = nd->w + alpha * K->dt;
     *P = nd->q[0] + alpha * (nd->q[1] + alpha * nd->q[2]);
-    *xc = th2 < K->thmin ? K->thmin : th2 > K->thmax ? K->thmax : th2;
-    *yc = w2 < K->wmin ? K->wmin : w2 > K->wmax ? K->wmax : w2;
-    return (th2 >= K->thmin) & (th2 <= K->thmax) & (w2 >= K->wmin) & (w2 <= K->wmax);
+    *xc = th2 < thmin ? thmin : th2 > thmax ? thmax : th2;
+    *yc = w2 < wmin ? wmin : w2 > wmax ? wmax : w2;
+    return (th2 >= thmin) & (th2 <= thmax) & (w2 >= wmin) & (w2 <= wmax);
 }
 
-/* The lookup's node (nearest) or cell (bilinear; its lower corner) of a
- * successor clamped into the box: lookup_cost's indices. */
-static inline void kern_lookup_index(const kern_grid *K, double xc, double yc,
+/* The lookup's node (nearest: K->interp is JDT_INTERP_NEAREST, passed so
+ * that a caller can hoist it out of a loop) or cell (bilinear; its lower
+ * corner) of a successor clamped into the box: lookup_cost's indices. */
+static inline void kern_lookup_index(const kern_grid *K, int nearest, double xc, double yc,
                                      double *ux, double *uy, int32_t *i, int32_t *j)
 {
-    if (K->interp == JDT_INTERP_NEAREST) {
-        *i = (int32_t)((xc - K->thmin) * K->ihth + 0.5);
-        *j = (int32_t)((yc - K->wmin) * K->ihw + 0.5);
-        *i = *i > K->nth - 1 ? K->nth - 1 : *i;
-        *j = *j > K->nw - 1 ? K->nw - 1 : *j;
+    const int32_t ilim = K->nth - (nearest ? 1 : 2), jlim = K->nw - (nearest ? 1 : 2);
+    int32_t a, b;
+    if (nearest) {
+        a = (int32_t)((xc - K->thmin) * K->ihth + 0.5);
+        b = (int32_t)((yc - K->wmin) * K->ihw + 0.5);
     } else {
         *ux = (xc - K->thmin) * K->ihth;
         *uy = (yc - K->wmin) * K->ihw;
-        *i = (int32_t)*ux;
-        *j = (int32_t)*uy;
-        *i = *i > K->nth - 2 ? K->nth - 2 : *i;
-        *j = *j > K->nw - 2 ? K->nw - 2 : *j;
+        a = (int32_t)*ux;
+        b = (int32_t)*uy;
     }
+    *i = a > ilim ? ilim : a;
+    *j = b > jlim ? jlim : b;
 }
 
 /* V_{k+1} at a successor clamped into the box, from its indices
  * (kern_lookup_index): lookup_cost's value. */
-static inline double kern_lookup_value(const kern_grid *K, const double *V, double ux,
-                                       double uy, int32_t i, int32_t j)
+static inline double kern_lookup_value(const kern_grid *K, int nearest, const double *V,
+                                       double ux, double uy, int32_t i, int32_t j)
 {
     const int32_t nw = K->nw; /* nodes a stage < 2^31 (problem.c) */
-    if (K->interp == JDT_INTERP_NEAREST) {
+    if (nearest) {
         return V[i * nw + j];
     } else {
         const int32_t o = i * nw + j;
@@ -625,7 +629,7 @@ typedef struct kern_runs_row {
 } kern_runs_row;
 void kern_runs_row_init(const kern_grid *K, double inv_a1, double q2, kern_runs_row *r);
 /* One node nd of a row r takes (r->ok) over the controls [lo, hi] that
- * hold its every in-box control (dp.c node_interval): the reference
+ * hold its every in-box control (node_interval's, or every control): the reference
  * loop's minimum into *best and its lowest index (-1 if none is finite)
  * into *arg, from the runs of controls that read one node (nearest; V) or
  * cell (bilinear; K->C bounds them).  Vlow: a lower bound of V_{k+1}

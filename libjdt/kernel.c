@@ -53,20 +53,41 @@ void kern_states(const task_ctx *c, const task_row *r, int criterion,
     }
 }
 
+/* costs' loop, the lookup a constant (inlined twice); the grid's and the
+ * node's values in locals, so that every read is unconditional and the
+ * loop vectorises */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void costs_loop(const kern_grid *K, const double *restrict V,
+                              const kern_node *nd, int32_t lo, int32_t hi,
+                              double *restrict out, const int nearest)
+{
+    const kern_grid G = *K;
+    const kern_node N = *nd;
+    const double thw = N.th + N.w * G.dt, dt = G.dt;
+    int32_t u;
+    for (u = lo; u <= hi; u++) {
+        double P, xc, yc, ux = 0.0, uy = 0.0, v;
+        int32_t i, j;
+        const int in = kern_successor(&G, &N, thw, u, &P, &xc, &yc);
+        kern_lookup_index(&G, nearest, xc, yc, &ux, &uy, &i, &j);
+        /* read unconditionally (the indices are clamped into the grid) */
+        v = kern_lookup_value(&G, nearest, V, ux, uy, i, j);
+        out[u] = in ? dt * P + v : INFINITY;
+    }
+}
+
 KERN_CLONES
 static void costs(const kern_grid *K, const double *restrict V,
                   const kern_node *nd, int32_t lo, int32_t hi,
                   double *restrict out)
 {
-    const double thw = nd->th + nd->w * K->dt, dt = K->dt;
-    int32_t u;
-    for (u = lo; u <= hi; u++) {
-        double P, xc, yc, ux = 0.0, uy = 0.0;
-        int32_t i, j;
-        const int in = kern_successor(K, nd, thw, u, &P, &xc, &yc);
-        kern_lookup_index(K, xc, yc, &ux, &uy, &i, &j);
-        out[u] = in ? dt * P + kern_lookup_value(K, V, ux, uy, i, j) : INFINITY;
-    }
+    /* the lookup's branch outside the loop, which then vectorises */
+    if (K->interp == JDT_INTERP_NEAREST)
+        costs_loop(K, V, nd, lo, hi, out, 1);
+    else
+        costs_loop(K, V, nd, lo, hi, out, 0);
 }
 
 /* The first lowest of x[0..n): the minimum is exact in any order (no

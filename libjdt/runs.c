@@ -129,7 +129,7 @@ RUNS_INL int32_t key_of(const kern_grid *K, const kern_node *nd, double thw, int
 {
     double P, xc, yc, ux, uy;
     (void)kern_successor(K, nd, thw, u, &P, &xc, &yc);
-    kern_lookup_index(K, xc, yc, &ux, &uy, i, j);
+    kern_lookup_index(K, K->interp == JDT_INTERP_NEAREST, xc, yc, &ux, &uy, i, j);
     return *i * K->nw + *j;
 }
 
@@ -139,9 +139,18 @@ RUNS_INL double cost_of(const kern_grid *K, const double *V, const kern_node *nd
 {
     double P, xc, yc, ux = 0.0, uy = 0.0;
     int32_t i, j;
+    const int nearest = K->interp == JDT_INTERP_NEAREST;
     const int in = kern_successor(K, nd, thw, u, &P, &xc, &yc);
-    kern_lookup_index(K, xc, yc, &ux, &uy, &i, &j);
-    return in ? K->dt * P + kern_lookup_value(K, V, ux, uy, i, j) : INFINITY;
+    kern_lookup_index(K, nearest, xc, yc, &ux, &uy, &i, &j);
+    return in ? K->dt * P + kern_lookup_value(K, nearest, V, ux, uy, i, j) : INFINITY;
+}
+
+/* A cost b widened by the search's margins (4e-12 of it, and tM for the
+ * rounding of P's terms): every cost that rounds to within them of b is
+ * at most this (kernel_avx512.c cost_thr). */
+static inline double thr(double b, double tM)
+{
+    return b + 4e-12 * fabs(b) + tM;
 }
 
 /* The first of the least: cost c at control u against (*best, *arg). */
@@ -180,13 +189,13 @@ RUNS_INL void scan_run(const kern_grid *K, const double *V, const double *L, con
     keep(cost_of(K, V, nd, c->thw, x0), x0, best, arg);
     for (y = x0 - 1; y >= R->a; y--) {
         const double d = (double)y - c->uv;
-        if (c->dv + r->dc * (d * d) + v > *best + 4e-12 * fabs(*best) + c->tM)
+        if (c->dv + r->dc * (d * d) + v > thr(*best, c->tM))
             break;
         keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
     }
     for (y = x0 + 1; y <= R->e; y++) {
         const double d = (double)y - c->uv;
-        if (c->dv + r->dc * (d * d) + v > *best + 4e-12 * fabs(*best) + c->tM)
+        if (c->dv + r->dc * (d * d) + v > thr(*best, c->tM))
             break;
         keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
     }
@@ -244,14 +253,25 @@ RUNS_INL void scan_cell(const kern_grid *K, const double *V, const double *L,
     } else {
         lo = dmin(A0 - h * (A1 - A2 * h), A0 + h * (A1 + A2 * h));
     }
-    if (lo - M > *best + 4e-12 * fabs(*best) + c->tM)
+    if (lo - M > thr(*best, c->tM))
         return;
     for (y = R->a; y <= R->e; y++) {
         const double sy = (double)y - xm;
         /* a NaN bound keeps the control */
-        if (!(A0 + sy * (A1 + A2 * sy) - M > *best + 4e-12 * fabs(*best) + c->tM))
+        if (!(A0 + sy * (A1 + A2 * sy) - M > thr(*best, c->tM)))
             keep(cost_of(K, V, nd, c->thw, y), y, best, arg);
     }
+}
+
+/* A run's costs by its lookup's scan. */
+RUNS_INL void scan_any(const kern_grid *K, const double *V, const double *L,
+                       const kern_runs_row *r, const kern_node *nd, const node_c *c,
+                       const run *R, double *best, int32_t *arg)
+{
+    if (K->interp == JDT_INTERP_NEAREST)
+        scan_run(K, V, L, r, nd, c, R, best, arg);
+    else
+        scan_cell(K, V, L, r, nd, c, R, best, arg);
 }
 
 /* The crossings of one axis from index i (offset A, 1/slope ib, g
@@ -325,7 +345,7 @@ typedef char runs_prep_fits[sizeof(runs_prep) <= KERN_RUNS_PREP ? 1 : -1];
 RUNS_INL void cut_by(const node_c *c, const kern_runs_row *r, double b, double v, double u,
                           double top, double *wl, double *wh)
 {
-    const double t0 = b + 4e-12 * fabs(b) + c->tM;
+    const double t0 = thr(b, c->tM);
     const double rhs = ((t0 - v) - c->dv) + 1e-12 * (fabs(v) + fabs(c->dv));
     const double rho = sqrt(dmax(rhs * r->idc, 0.0));
     const double del = 1e-9 * ((1.0 + fabs(c->uv)) + rho) + c->eps;
@@ -516,20 +536,11 @@ RUNS_INL int walk(const kern_grid *K, const double *V, const kern_runs_row *r,
         /* the run of the least bound first, then every run whose bound
          * is within the margins of the best cost so far (none where every
          * run reads +inf) */
-        if (nearest)
-            scan_run(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
-        else
-            scan_cell(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
-        if (lb2 <= bst + 4e-12 * fabs(bst) + c.tM) {
-            for (t = 0; t < nr; t++) {
-                if (t == m || runs[t].lb > bst + 4e-12 * fabs(bst) + c.tM)
-                    continue;
-                if (nearest)
-                    scan_run(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
-                else
-                    scan_cell(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
-            }
-        }
+        scan_any(K, V, L, r, nd, &c, &runs[m], &bst, &ag);
+        if (lb2 <= thr(bst, c.tM))
+            for (t = 0; t < nr; t++)
+                if (t != m && runs[t].lb <= thr(bst, c.tM))
+                    scan_any(K, V, L, r, nd, &c, &runs[t], &bst, &ag);
     }
     *best = bst;
     *arg = ag;
