@@ -462,7 +462,7 @@ static void rows_scan(const dp_ctx *c, const double *Vnext, const dp_scratch *sc
     R.work = sc->work; /* 16 nw doubles: >= 3 (nw + 7) as nw >= 2 */
     R.vmin = NULL;
     R.rwork = sc->rwork;
-    if (c->kg.isa == KERN_ISA_AVX512 && kern_row_ok(&R)) {
+    if (kern_isa_lanes8(c->kg.isa) && kern_row_ok(&R)) {
         /* the AVX-512 kernel takes each node's interval itself, with
          * kern_intervals' operations, and gives a node of its kind 0 +inf
          * and -1 and one of its kind 2 every control (kernel_avx512.c
@@ -904,8 +904,12 @@ int jdt_solve(const jdt_problem *p, const char *path,
         const char *e = getenv("JDT_KERNEL");
         if (e && (strcmp(e, "portable") == 0 || strcmp(e, "blocks") == 0))
             c.kg.isa = KERN_ISA_PORTABLE;
+        /* JDT_KERNEL=avx2: the eight-lane kernels on AVX2 (kernel_avx2.c)
+         * where the CPU has AVX-512 too (tests and the benchmark) */
+        if (e && strcmp(e, "avx2") == 0 && kern_isa_runs(KERN_ISA_AVX2))
+            c.kg.isa = KERN_ISA_AVX2;
     }
-    c.bound = c.fast && c.kg.isa != KERN_ISA_AVX512;
+    c.bound = c.fast && !kern_isa_lanes8(c.kg.isa);
     /* With AVX-512 the default is kern_rows_scan (a lane a node) with its
      * run search or the band bound or both (below); JDT_PRUNE=0 drops
      * every bound.  JDT_KERNEL=nodes takes the node-by-node chunk kernel
@@ -924,7 +928,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         const int only_runs = k && strcmp(k, "runs") == 0;
         const int force = only_runs || (k && strcmp(k, "both") == 0);
         double share;
-        c.rows = c.fast && c.kg.isa == KERN_ISA_AVX512 &&
+        c.rows = c.fast && kern_isa_lanes8(c.kg.isa) &&
                  !(k && strcmp(k, "nodes") == 0);
         /* the run search in the rows it takes: where it takes nearly
          * all (of a sample), without the band bound, else over the band
@@ -945,7 +949,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         /* the run search alone: the rows it does not take are bounded by
          * the stage's minimum */
         c.kg.vlow = c.kg.runs && !c.band;
-        c.prune = !c.rows && want && c.fast && c.kg.isa == KERN_ISA_AVX512 &&
+        c.prune = !c.rows && want && c.fast && kern_isa_lanes8(c.kg.isa) &&
                   c.nth >= KERN_WIN(p->interp) && c.nw >= KERN_WIN(p->interp);
     }
     c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;

@@ -299,14 +299,33 @@ void kern_band(const double *restrict V, int32_t nth, int32_t nw,
         out[j] = tmp[j];
 }
 
+int kern_isa_runs(int isa)
+{
+    switch (isa) {
+    case KERN_ISA_PORTABLE:
+        return 1;
+#if defined(JDT_HAVE_AVX512_KERNEL)
+    case KERN_ISA_AVX512:
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+               __builtin_cpu_supports("avx2");
+#endif
+#if defined(JDT_HAVE_AVX2_KERNEL)
+    case KERN_ISA_AVX2:
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#endif
+    default:
+        return 0;
+    }
+}
+
 int kern_isa(void)
 {
-#if defined(JDT_HAVE_AVX512_KERNEL)
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-        __builtin_cpu_supports("avx2"))
+    if (kern_isa_runs(KERN_ISA_AVX512))
         return KERN_ISA_AVX512;
-#endif
+    if (kern_isa_runs(KERN_ISA_AVX2))
+        return KERN_ISA_AVX2;
     return KERN_ISA_PORTABLE;
 }
 
@@ -317,6 +336,10 @@ int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512)
         return kern_scan_avx512(K, V, nd, lo, hi, best);
+#endif
+#if defined(JDT_HAVE_AVX2_KERNEL)
+    if (K->isa == KERN_ISA_AVX2)
+        return kern_scan_avx2(K, V, nd, lo, hi, best);
 #endif
     costs(K, V, nd, lo, hi, out);
     u = first_min(out + lo, hi - lo + 1, best);
@@ -335,6 +358,12 @@ void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
         return;
     }
 #endif
+#if defined(JDT_HAVE_AVX2_KERNEL)
+    if (K->isa == KERN_ISA_AVX2) {
+        kern_scan_batch_avx2(K, V, nd, lo, hi, n, best, arg, work, mask);
+        return;
+    }
+#endif
     (void)work;
     (void)mask;
     for (t = 0; t < n; t++)
@@ -349,6 +378,12 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512) {
         kern_rows_avx512(K, V, R, best, arg);
+        return;
+    }
+#endif
+#if defined(JDT_HAVE_AVX2_KERNEL)
+    if (K->isa == KERN_ISA_AVX2) {
+        kern_rows_avx2(K, V, R, best, arg);
         return;
     }
 #endif

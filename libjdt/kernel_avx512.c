@@ -24,11 +24,15 @@
  */
 #include "internal.h"
 
-#if defined(JDT_HAVE_AVX512_KERNEL)
+#if defined(JDT_HAVE_AVX512_KERNEL) || defined(JDT_KERNEL_ON_AVX2)
 #include <immintrin.h>
 #include <string.h>
 
+/* kernel_avx2.c includes this file with the intrinsics on AVX2
+ * (avx512_on_avx2.h), its own TGT and the entry points renamed */
+#if !defined(JDT_KERNEL_ON_AVX2)
 #define TGT __attribute__((target("avx512f,avx512dq,avx2")))
+#endif
 
 /* -Dkernel_profile=true (JDT_KERN_PROFILE; tools/bench --split): the
  * phases of kern_rows_avx512 timed by the time-stamp counter, and what
@@ -90,6 +94,10 @@ __attribute__((destructor)) static void kp_dump(void)
     struct timespec a, b;
     unsigned long long t0, t1, pair = ~0ull;
     int i;
+    /* the AVX-512 and the AVX2 build of this file each have counters:
+     * only the one that ran prints */
+    if (kp_total.n[KP_rows_n] == 0)
+        return;
     /* the counter's rate over 50 ms of CLOCK_MONOTONIC, and the least
      * cost of a pair of reads */
     clock_gettime(CLOCK_MONOTONIC, &a);

@@ -8,6 +8,7 @@ jdt_sources = files(
   'dp.c',
   'kernel.c',
   'kernel_avx512.c',
+  'kernel_avx2.c',
   'runs.c',
   'crc32c.c',
   'policy.c',
@@ -38,6 +39,22 @@ if get_option('simd').allowed() and host_machine.cpu_family() == 'x86_64'
     ''', name: 'AVX-512 intrinsics with the target attribute')
   if have_avx512
     jdt_c_args += '-DJDT_HAVE_AVX512_KERNEL'
+  endif
+  # kernel_avx512.c's kernels again on AVX2 and FMA (kernel_avx2.c)
+  have_avx2 = cc.compiles('''
+    #include <immintrin.h>
+    __attribute__((target("avx2,fma")))
+    double f(const double *v, __m256d x, __m256d m) {
+      __m256d g = _mm256_mask_i64gather_pd(_mm256_setzero_pd(), v,
+                                           _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(x)), m, 8);
+      return _mm256_cvtsd_f64(_mm256_fnmadd_pd(g, x, _mm256_round_pd(x, 0x0b)));
+    }
+    int g(void) { __builtin_cpu_init(); return __builtin_cpu_supports("fma"); }
+    ''', name: 'AVX2 and FMA intrinsics with the target attribute')
+  if have_avx2
+    jdt_c_args += '-DJDT_HAVE_AVX2_KERNEL'
+  endif
+  if have_avx512 or have_avx2
     if get_option('kernel_profile')
       jdt_c_args += '-DJDT_KERN_PROFILE'
     endif

@@ -27,6 +27,10 @@ kernel_exe = executable('test-kernel', 'test-kernel.c',
   link_with: libjdt.get_static_lib(),
   dependencies: [check_dep, m_dep, omp_dep])
 test('test-kernel', kernel_exe, suite: 'kernel', env: test_env, timeout: 600)
+# the eight-lane kernels' AVX2 build on a CPU with AVX-512 too (skips
+# elsewhere: the plain run takes the CPU's best)
+test('test-kernel-avx2', kernel_exe, suite: 'kernel', env: test_env + ['JDT_KERNEL=avx2'],
+  timeout: 600)
 
 # The fuzz harnesses as replay drivers (no libFuzzer): the seed corpus
 # and every regression input must run clean (tools/fuzz does the fuzzing).

@@ -442,21 +442,25 @@ END_TEST
 /* The pruned solver writes the same bytes as the reference loop over every
  * control, on random grids where controls hit the bounds, successors leave
  * the box and part of the box is infeasible. */
-/* Fast-path variants: 0 the defaults (on AVX-512, a lane a node with the
+/* Fast-path variants: 0 the defaults (on AVX-512 or AVX2, a lane a node with the
  * run search and/or the band bound as dp.c picks), 1 the portable kernel
  * (the run search in scalar C, runs.c, and node_fast's block bound where
  * it does not apply), 9 node_fast's block bound alone (JDT_KERNEL=blocks),
- * 2 a lane a node without any bound, 3 the node-by-node AVX-512 kernel
+ * 2 a lane a node without any bound, 3 the node-by-node eight-lane kernel
  * (chunks) with its default pruning, 4 the same with its pruning the other
  * way round for this lookup, 5 the band bound alone, 6 the run search
  * alone, 7 the run search over the band bound's survivors, 8 the run
  * search alone with the row minima in its first cut switched (off in
- * nearest mode, where they are the default, on in bilinear mode). */
-#define NKERNELS 10
+ * nearest mode, where they are the default, on in bilinear mode), 10 the
+ * defaults with the eight-lane kernels on AVX2 (kernel_avx2.c) where the
+ * CPU has AVX-512 too (elsewhere the same as 0, or 1 without AVX2).
+ * Without AVX-512, 0 and 2-8 run the AVX2 build where the CPU has AVX2
+ * and FMA, the portable kernel where it does not. */
+#define NKERNELS 11
 static const char *const kernel_names[NKERNELS] = {
     "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched",
     "lanes, band bound", "lanes, run search", "lanes, both", "lanes, run search, row minima switched",
-    "portable, block bound"};
+    "portable, block bound", "lanes on AVX2"};
 static void set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
@@ -478,6 +482,8 @@ static void set_kernel(int kern, int interp)
         setenv("JDT_KERNEL", "both", 1);
     if (kern == 9)
         setenv("JDT_KERNEL", "blocks", 1);
+    if (kern == 10)
+        setenv("JDT_KERNEL", "avx2", 1);
     if (kern == 8) {
         setenv("JDT_KERNEL", "runs", 1);
         setenv("JDT_RUNS_RM", interp == JDT_INTERP_NEAREST ? "0" : "1", 1);

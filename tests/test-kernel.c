@@ -6,7 +6,7 @@
  * V(successor), +inf outside the box, the lowest u of the minimum wins.
  * The tables are built to tie: V takes few distinct values and P is often
  * constant (q1 = q2 = 0), so many controls share the minimum exactly, and
- * the intervals have every length mod 8 (masked tails).  The AVX-512
+ * the intervals have every length mod 8 (masked tails).  The eight-lane
  * kernel also runs with its window-minimum table (built here from V by
  * the definition), whose pruning must not change a bit either; rounds
  * with P symmetric about its vertex put equal costs in different chunks.
@@ -52,6 +52,28 @@ static double blend(double a, double b, double fr)
     return (1.0 - fr) * a + fr * b;
 }
 
+/* The eight-lane kernel these tests run: the CPU's best
+ * (kernel_avx512.c on AVX-512, its AVX2 build kernel_avx2.c on AVX2), or
+ * with JDT_KERNEL=avx2 the AVX2 build where the CPU has both; -1 where
+ * there is neither (the portable kernel alone). */
+static int lanes8(void)
+{
+    static int isa = -2;
+    if (isa == -2) {
+        const char *e = getenv("JDT_KERNEL");
+        isa = e && strcmp(e, "avx2") == 0 && kern_isa_runs(KERN_ISA_AVX2) ? KERN_ISA_AVX2
+                                                                           : kern_isa();
+        if (!kern_isa_lanes8(isa))
+            isa = -1;
+    }
+    return isa;
+}
+
+static const char *isa_name(int isa)
+{
+    return isa == KERN_ISA_AVX512 ? "AVX-512" : isa == KERN_ISA_AVX2 ? "AVX2" : "portable";
+}
+
 /* The box of a kernel grid: theta3 [thmin, thmax] with 1 / step ihth,
  * dtheta3 [wmin, wmax] with ihw. */
 static void set_box(kern_grid *K, double thmin, double thmax, double ihth,
@@ -83,7 +105,7 @@ static void binary_runs_grid(kern_grid *K, double *tau, int32_t nth, int32_t nw,
     K->tau = tau;
     K->ihu = 4.0;
     K->hu = 0.25;
-    K->isa = KERN_ISA_AVX512;
+    K->isa = lanes8() >= 0 ? lanes8() : KERN_ISA_PORTABLE;
     K->runs = 1;
 }
 
@@ -165,13 +187,13 @@ static int32_t row_disagrees(const kern_grid *K, const double *V, const kern_row
     return -1;
 }
 
-/* Whether this CPU runs the AVX-512 kernel; if not, says which test
- * does not run. */
-static int have_avx512(const char *test)
+/* Whether this CPU runs an eight-lane kernel (lanes8); if not, says
+ * which test does not run. */
+static int have_lanes8(const char *test)
 {
-    if (kern_isa() == KERN_ISA_AVX512)
+    if (lanes8() >= 0)
         return 1;
-    fprintf(stderr, "kernel: no AVX-512 kernel here: %s not run\n", test);
+    fprintf(stderr, "kernel: no eight-lane kernel here (AVX-512 or AVX2): %s not run\n", test);
     return 0;
 }
 
@@ -259,9 +281,9 @@ START_TEST(scan_matches_rule)
             hi = NU - 1;
         b = oracle(&K, V, &n, lo, hi, &bb);
         for (isa = 0; isa < 3; isa++) {
-            if (isa == 2 && kern_isa() != KERN_ISA_AVX512)
+            if (isa == 2 && lanes8() < 0)
                 break;
-            K.isa = isa ? kern_isa() : KERN_ISA_PORTABLE;
+            K.isa = isa && lanes8() >= 0 ? lanes8() : KERN_ISA_PORTABLE;
             K.W = isa == 2 ? W : NULL;
             a = kern_scan(&K, V, &n, lo, hi, out, &ba);
             ck_assert_msg(a == b, "round %d isa %d: index %d, rule %d", round,
@@ -281,7 +303,7 @@ START_TEST(scan_matches_rule)
     }
     fprintf(stderr, "kernel: %d scans checked (this CPU's best kernel: %s), "
                     "%d with a tied minimum\n",
-            checked, kern_isa() == KERN_ISA_AVX512 ? "AVX-512" : "portable",
+            checked, isa_name(lanes8()),
             ties);
     ck_assert_int_gt(ties, 200);
 }
@@ -297,8 +319,8 @@ START_TEST(prune_keeps_exact_ties)
     enum { NTH = 9, NW = 17, NU = 81 };
     static double V[NTH * NW], W[NTH * NW], tau[NU], out[NU];
     int round, checked = 0, ties = 0, batched = 0;
-    if (kern_isa() != KERN_ISA_AVX512) {
-        fprintf(stderr, "kernel: no AVX-512 kernel here (CPU or build), pruning not run\n");
+    if (lanes8() < 0) {
+        fprintf(stderr, "kernel: no eight-lane kernel here (CPU or build), pruning not run\n");
         return;
     }
     for (round = 0; round < 20000; round++) {
@@ -335,7 +357,7 @@ START_TEST(prune_keeps_exact_ties)
         lo = (int32_t)urand(0, 20);
         hi = NU - 1 - (int32_t)urand(0, 20);
         b = oracle(&K, V, &n, lo, hi, &bb);
-        K.isa = KERN_ISA_AVX512;
+        K.isa = lanes8();
         K.W = W;
         a = kern_scan(&K, V, &n, lo, hi, out, &ba);
         ck_assert_msg(a == b, "round %d: index %d, rule %d", round, a, b);
@@ -348,7 +370,6 @@ START_TEST(prune_keeps_exact_ties)
                     ties++;
                     break;
                 }
-#if defined(JDT_HAVE_AVX512_KERNEL)
         {
             /* the batch entry point (dp.c's rows): this node and three
              * others of the same grid, each as the rule says */
@@ -365,7 +386,7 @@ START_TEST(prune_keeps_exact_ties)
                 blo[t] = t ? (int32_t)urand(0, 20) : lo;
                 bhi[t] = t ? NU - 1 - (int32_t)urand(0, 20) : hi;
             }
-            kern_scan_batch_avx512(&K, V, nb, blo, bhi, 4, bbest, barg, work, mask);
+            kern_scan_batch(&K, V, nb, blo, bhi, 4, bbest, barg, out, work, mask);
             for (t = 0; t < 4; t++) {
                 b = oracle(&K, V, &nb[t], blo[t], bhi[t], &bb);
                 ck_assert_msg(barg[t] == b && memcmp(&bbest[t], &bb, sizeof bb) == 0,
@@ -374,7 +395,6 @@ START_TEST(prune_keeps_exact_ties)
                 batched++;
             }
         }
-#endif
     }
     fprintf(stderr, "kernel: %d pruned scans checked, %d with a tied minimum, "
                     "%d in batches\n",
@@ -701,9 +721,9 @@ static void rows_rounds(int nround, int edges)
         R.n = n;
         R.work = work;
         for (isa = 0; isa < 2; isa++) {
-            if (isa == 1 && kern_isa() != KERN_ISA_AVX512)
+            if (isa == 1 && lanes8() < 0)
                 break;
-            K.isa = isa ? KERN_ISA_AVX512 : KERN_ISA_PORTABLE;
+            K.isa = isa ? lanes8() : KERN_ISA_PORTABLE;
             /* band 0: no bound; 1: the band bound; 2: the run search over
              * the band bound's survivors (the band bound alone in rows it
              * does not take); 3: the run search alone (V's minimum bounds
@@ -932,9 +952,9 @@ static void rows_rounds(int nround, int edges)
         }
     }
     fprintf(stderr, "kernel: %d row nodes checked, %d with the band bound on "
-                    "AVX-512, %d of them with a tied minimum; %.1f%% of the "
+                    "%s, %d of them with a tied minimum; %.1f%% of the "
                     "intervals' controls survive the bound\n",
-            checked, pruned, ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
+            checked, pruned, isa_name(lanes8()), ties, inbox_w ? 100.0 * (double)surv_w / (double)inbox_w : 0.0);
     ck_assert_int_gt(checked, nround * 3);
     fprintf(stderr, "kernel: the scalar run search takes %d row nodes over their intervals "
                     "and %d over every control (%d left to the caller)\n", sruns, sruns_all,
@@ -948,23 +968,23 @@ static void rows_rounds(int nround, int edges)
                         "from a change of node or cell\n", sruns_edge);
         ck_assert_int_gt(sruns_edge, nround);
     }
-    if (kern_isa() == KERN_ISA_AVX512)
+    if (lanes8() >= 0)
         ck_assert_int_gt(own, nround * 3);
     if (edges == 2) {
         fprintf(stderr, "kernel: %d minima inside a run whose blend weakens P's "
                         "curvature below half or turns it\n", curved);
-        if (kern_isa() == KERN_ISA_AVX512)
+        if (lanes8() >= 0)
             ck_assert_int_gt(curved, nround / 200);
         return;
     }
     if (edges) {
         fprintf(stderr, "kernel: %lld controls of these rows a rounding away from a "
                         "change of node or cell\n", edge);
-        if (kern_isa() == KERN_ISA_AVX512)
+        if (lanes8() >= 0)
             ck_assert_int_gt(edge, nround);
         return;
     }
-    if (kern_isa() == KERN_ISA_AVX512) {
+    if (lanes8() >= 0) {
         fprintf(stderr, "kernel: the run search takes %d of %d rows; %.1f%% of the "
                         "intervals' controls survive it over the band bound, "
                         "%.1f%% alone, %.1f%% with the row minima\n",
@@ -990,7 +1010,7 @@ static void rows_rounds(int nround, int edges)
             ck_abort_msg("%lld of %lld controls survive",
                          surv_w, inbox_w);
     } else {
-        fprintf(stderr, "kernel: no AVX-512 kernel here (F and DQ, CPU or build): the "
+        fprintf(stderr, "kernel: no eight-lane kernel here (AVX-512 or AVX2, CPU or build): the "
                         "lane-a-node kernel and its bound not run\n");
     }
 }
@@ -1034,9 +1054,9 @@ START_TEST(runs_corner_nodes)
     int trial, corners = 0, checked = 0, scalar = 0;
     /* the AVX-512 row kernel where this CPU has it; the scalar run search
      * (runs.c) everywhere */
-    const int avx = kern_isa() == KERN_ISA_AVX512;
+    const int avx = lanes8() >= 0;
     if (!avx)
-        fprintf(stderr, "kernel: no AVX-512 kernel here: the corner test runs the scalar "
+        fprintf(stderr, "kernel: no eight-lane kernel here: the corner test runs the scalar "
                         "run search alone\n");
     for (trial = 0; trial < rounds(20000); trial++) {
         kern_grid K;
@@ -1124,7 +1144,7 @@ START_TEST(runs_corner_nodes)
         corners += (ci == 5) != (cj == 17) && ci == 4 + low / 2 && cj == 16 + low % 2 &&
                    b == U;
     }
-    fprintf(stderr, "kernel: %d corner rows (%d through the AVX-512 kernel), %d with the "
+    fprintf(stderr, "kernel: %d corner rows (%d through the eight-lane kernel), %d with the "
                     "unique minimum at a corner node the run search meets only between two "
                     "crossings\n",
             scalar, checked, corners);
@@ -1144,7 +1164,7 @@ START_TEST(runs_row_minima)
     enum { NTH = 40, NW = 33, NU = 81, NMAX = 19 };
     static double V[NTH * NW], CC[NTH * NW], RM[(KERN_RM_TOP + 1) * NTH], tau[NU], out[NU];
     int trial, checked = 0, top = 0;
-    if (!have_avx512("the row minima test"))
+    if (!have_lanes8("the row minima test"))
         return;
     for (trial = 0; trial < rounds(3000); trial++) {
         kern_grid K;
@@ -1404,7 +1424,7 @@ START_TEST(intervals_hold_every_inbox_control)
         R.kind = NULL;
         R.n = n;
         kern_intervals(&K, &R, a0, n, lo, hi, kind);
-        if (!bad_row && kern_isa() == KERN_ISA_AVX512) {
+        if (!bad_row && lanes8() >= 0) {
             /* the AVX-512 row kernel's own intervals (R->lo NULL, as dp.c
              * passes for rows kern_intervals calls row_ok), left in work
              * by a scan without a bound: kern_intervals' for kind 1, empty
@@ -1415,7 +1435,7 @@ START_TEST(intervals_hold_every_inbox_control)
             const int32_t off = (n + 7) & ~7;
             kern_grid K2 = K;
             kern_rows R2 = R;
-            K2.isa = KERN_ISA_AVX512;
+            K2.isa = lanes8();
             K2.interp = JDT_INTERP_NEAREST;
             K2.nth = 9;
             K2.nw = 9;
@@ -1473,7 +1493,7 @@ START_TEST(intervals_hold_every_inbox_control)
     fprintf(stderr, "kernel: intervals of %d nodes, %d empty, %d degenerate; %d taken "
                     "by the row kernel itself\n",
             inside, empty, degenerate, own);
-    if (kern_isa() == KERN_ISA_AVX512)
+    if (lanes8() >= 0)
         ck_assert_int_gt(own, nround);
     ck_assert_int_gt(inside, nround / 2);
     ck_assert_int_gt(empty, nround / 20);
@@ -1582,7 +1602,15 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("kernel");
+    Suite *s;
+    const char *e = getenv("JDT_KERNEL");
+    if (e && strcmp(e, "avx2") == 0 && kern_isa() != KERN_ISA_AVX512) {
+        /* test-kernel-avx2: the AVX2 build beside AVX-512 */
+        fprintf(stderr, "kernel: this CPU's best kernel is %s: the plain run covers it\n",
+                isa_name(kern_isa()));
+        return 77;
+    }
+    s = suite_create("kernel");
     TCase *tc = tcase_create("scan");
     tcase_add_test(tc, scan_matches_rule);
     tcase_add_test(tc, prune_keeps_exact_ties);
