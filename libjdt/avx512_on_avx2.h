@@ -426,6 +426,28 @@ E8 unsigned e8_mask_cmp_epi32_mask(unsigned k, e8i a, e8i b, int p)
 }
 
 /* ---- gathers (the scale an immediate: macros) ---- */
+/* Four loads in place of VGATHER, which is microcoded on AMD's Zen 2
+ * (on one, the paper preset took some 7% (nearest) and 10% (bilinear)
+ * less time so); -DE8_HW_GATHER takes the instruction.  Masked-off lanes
+ * read base[0] (the kernel's bases are its tables' starts, or one past
+ * in a table of two or more) and keep src. */
+#if !defined(E8_HW_GATHER)
+/* lanes m of p[idx] (scale 8, doubles: the only one the kernel passes),
+ * src in the others */
+E8 __m256d e8_gather4(__m256d src, const double *p, __m256i idx, __m256d m)
+{
+    const __m256i z = _mm256_and_si256(idx, _mm256_castpd_si256(m));
+    const __m128i a = _mm256_castsi256_si128(z), b = _mm256_extracti128_si256(z, 1);
+    const __m128d l = _mm_loadh_pd(_mm_load_sd(p + _mm_cvtsi128_si64(a)), p + _mm_extract_epi64(a, 1));
+    const __m128d h = _mm_loadh_pd(_mm_load_sd(p + _mm_cvtsi128_si64(b)), p + _mm_extract_epi64(b, 1));
+    return _mm256_blendv_pd(src, _mm256_insertf128_pd(_mm256_castpd128_pd256(l), h, 1), m);
+}
+#define e8_g64(s, p, i, m, sc) e8_gather4((s), (p), (i), (m))
+#define e8_g32(s, p, i, m, sc) e8_gather4((s), (p), _mm256_cvtepi32_epi64(i), (m))
+#else
+#define e8_g64(s, p, i, m, sc) _mm256_mask_i64gather_pd((s), (p), (i), (m), sc)
+#define e8_g32(s, p, i, m, sc) _mm256_mask_i32gather_pd((s), (p), (i), (m), sc)
+#endif
 #define e8_mask_i64gather_pd(src, k, idx, base, scale)                        \
     __extension__({                                                           \
         const e8d e8s_ = (src);                                               \
@@ -433,8 +455,8 @@ E8 unsigned e8_mask_cmp_epi32_mask(unsigned k, e8i a, e8i b, int p)
         const e8i e8x_ = (idx);                                               \
         const double *e8p_ = (base);                                          \
         e8d e8r_;                                                             \
-        e8r_.lo = _mm256_mask_i64gather_pd(e8s_.lo, e8p_, e8x_.lo, e8_mlo(e8k_), scale); \
-        e8r_.hi = _mm256_mask_i64gather_pd(e8s_.hi, e8p_, e8x_.hi, e8_mhi(e8k_), scale); \
+        e8r_.lo = e8_g64(e8s_.lo, e8p_, e8x_.lo, e8_mlo(e8k_), scale); \
+        e8r_.hi = e8_g64(e8s_.hi, e8p_, e8x_.hi, e8_mhi(e8k_), scale); \
         e8r_;                                                                 \
     })
 #define e8_mask_i32gather_pd(src, k, idx, base, scale)                        \
@@ -444,9 +466,9 @@ E8 unsigned e8_mask_cmp_epi32_mask(unsigned k, e8i a, e8i b, int p)
         const __m256i e8x_ = (idx);                                           \
         const double *e8p_ = (base);                                          \
         e8d e8r_;                                                             \
-        e8r_.lo = _mm256_mask_i32gather_pd(e8s_.lo, e8p_, _mm256_castsi256_si128(e8x_), \
+        e8r_.lo = e8_g32(e8s_.lo, e8p_, _mm256_castsi256_si128(e8x_), \
                                            e8_mlo(e8k_), scale);              \
-        e8r_.hi = _mm256_mask_i32gather_pd(e8s_.hi, e8p_, _mm256_extracti128_si256(e8x_, 1), \
+        e8r_.hi = e8_g32(e8s_.hi, e8p_, _mm256_extracti128_si256(e8x_, 1), \
                                            e8_mhi(e8k_), scale);              \
         e8r_;                                                                 \
     })
