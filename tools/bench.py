@@ -37,20 +37,36 @@ KERNEL_ENV = {"best": {}, "portable": {"JDT_KERNEL": "portable"},
               "portable, block bound": {"JDT_KERNEL": "blocks"},
               "lanes, no bound": {"JDT_PRUNE": "0"},
               "lanes, band bound": {"JDT_KERNEL": "band"},
-              "chunks": {"JDT_KERNEL": "nodes"}}
+              "chunks": {"JDT_KERNEL": "nodes"},
+              "lanes on AVX2": {"JDT_KERNEL": "avx2"}}
 
 
-def have_avx512() -> bool:
-    """Whether this CPU runs libjdt's AVX-512 kernels (F and DQ)."""
+def cpu_flags() -> set:
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
                 if line.startswith("flags"):
-                    flags = line.split()
-                    return "avx512f" in flags and "avx512dq" in flags
+                    return set(line.split())
     except OSError:
         pass
-    return False
+    return set()
+
+
+def cpu_kernel() -> str:
+    """The eight-lane kernel this CPU runs (x86-64 builds with the target
+    attribute): "AVX-512" (F and DQ, kernel_avx512.c), "AVX2" (with FMA,
+    kernel_avx2.c) or "portable" (the run search in scalar C)."""
+    flags = cpu_flags()
+    if {"avx512f", "avx512dq", "avx2"} <= flags:
+        return "AVX-512"
+    if {"avx2", "fma"} <= flags:
+        return "AVX2"
+    return "portable"
+
+
+def have_avx512() -> bool:
+    """Whether this CPU runs libjdt's AVX-512 kernels (F and DQ)."""
+    return cpu_kernel() == "AVX-512"
 
 
 def run_case(exe: str, args, out: Path, env=None) -> dict:
@@ -233,7 +249,8 @@ def parse_profile(text: str) -> dict:
 
 
 def split(solve: str, outdir: Path, stages: int) -> int:
-    """Where the AVX-512 row kernel's time goes: a second build with
+    """Where the eight-lane row kernel's time goes (AVX-512 or its AVX2
+    build): a second build with
     -Dkernel_profile=true (build-profile/) times its phases by the
     time-stamp counter and counts what its bounds leave; the paper preset,
     one thread, both lookups, next to the plain build's wall time.  (At
@@ -266,7 +283,7 @@ def split(solve: str, outdir: Path, stages: int) -> int:
             kv = parse_profile(pr.stderr)
             if not kv.get("vectors"):
                 raise SystemExit("bench --split: the profile build reported no vector of the "
-                                 "row kernel (no AVX-512 kernel on this CPU?)")
+                                 "row kernel (no AVX-512 or AVX2 kernel on this CPU?)")
             if kv.get("lanes_runs"):
                 # the first cut's reach, in a run of its own: its counting
                 # would shift the phases' ticks
@@ -302,7 +319,7 @@ def split(solve: str, outdir: Path, stages: int) -> int:
         lambda c: (f"{c['ticks_band'] / (c['vectors'] - c['vectors_runs']):.0f}"
                    if c['vectors'] > c['vectors_runs'] else "-"))
     row("the scan of the survivors (per vector, all vectors)", per("ticks_scan", "vectors"))
-    row("kern_rows_avx512's share of the profiled run", per("ticks_rows", "process_ticks", "{:.0%}"))
+    row("the row kernel's share of the profiled run", per("ticks_rows", "process_ticks", "{:.0%}"))
     row("rows the run search takes", per("rows_runs", "rows_n", "{:.1%}"))
     row("runs a lane walks", per("lane_steps", "lanes_runs", "{:.2f}"))
     row("walk steps a vector (the most of its lanes)", per("steps", "vectors_runs", "{:.2f}"))
@@ -374,7 +391,9 @@ def main() -> int:
     pairs = nth * nw * (stages - 1) * nu
     # (interp, criterion, method, threads, kernel)
     cases = []
-    avx512 = have_avx512()
+    isa = cpu_kernel()
+    avx512 = isa == "AVX-512"
+    lanes8 = isa != "portable"
     for interp in ("nearest", "bilinear"):
         for crit in (("P1", "P2") if a.full else ("P1",)):
             for threads in (1, 2):
@@ -382,15 +401,18 @@ def main() -> int:
         # the portable kernel (the run search in scalar C) and its previous
         # default (node_fast's block bound)
         cases.append((interp, "P1", "fast", 2, "portable, block bound"))
-        if avx512:
-            # on AVX-512 CPUs: the portable kernel, the lane-a-node kernel
-            # without any bound, with the band bound alone (without the run
-            # search: the previous default), and the node-by-node chunk
-            # kernel (elsewhere each of them is the portable kernel, "best")
+        if lanes8:
+            # on AVX-512 or AVX2 CPUs: the portable kernel, the lane-a-node
+            # kernel without any bound, with the band bound alone (without
+            # the run search), and the node-by-node chunk kernel (elsewhere
+            # each of them is the portable kernel, "best")
             cases.append((interp, "P1", "fast", 2, "portable"))
             cases.append((interp, "P1", "fast", 2, "lanes, no bound"))
             cases.append((interp, "P1", "fast", 2, "lanes, band bound"))
             cases.append((interp, "P1", "fast", 2, "chunks"))
+        if avx512:
+            # the same kernels' AVX2 build, beside AVX-512
+            cases.append((interp, "P1", "fast", 2, "lanes on AVX2"))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
             cases.append((interp, "P1", "reference", 1, "best"))
@@ -419,10 +441,12 @@ def main() -> int:
                      if (r["interp"], r["criterion"], r["method"], r["threads"], r["kernel"])
                      == (i, c, m, t, k)), None)
 
+    best_name = {"AVX-512": "the AVX-512 row kernel",
+                 "AVX2": "the row kernel on AVX2 (no AVX-512)",
+                 "portable": "the portable run search"}[isa]
     lines = [f"Grid {nth} x {nw} nodes x {stages} stages, {nu} controls "
              f"({pairs:.3g} node-control pairs); one command, same machine "
-             f"({'with' if avx512 else 'without'} AVX-512: the best kernel is "
-             f"{'the AVX-512 row kernel' if avx512 else 'the portable run search'}).", "",
+             f"(the best kernel here: {best_name}).", "",
              "| lookup | criterion | method | kernel | threads | wall (s) | pairs/s | "
              "vs reference (2 threads) | vs 1 thread | peak RssAnon (MiB) | peak RSS (MiB) |",
              "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
@@ -451,7 +475,7 @@ def main() -> int:
     print(text)
     (outdir / "bench.json").write_text(json.dumps(
         {"grid": {"theta3_n": nth, "dtheta3_n": nw, "tau3_n": nu, "stages": stages},
-         "avx512": avx512,
+         "avx512": avx512, "kernel_isa": isa,
          "pairs": pairs, "results": results, "query": query, "numpy_peer": peer},
         indent=2) + "\n")
     (outdir / "bench.md").write_text(text + "\n")
