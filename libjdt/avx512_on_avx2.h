@@ -13,8 +13,9 @@
  *    indefinite), so the kernel's costs and choices are the same bits.
  *  - Where the AVX2 instruction set has no equivalent, the emulation holds
  *    for the kernel's operand ranges only, said at each: the conversions
- *    between doubles and int64 take node indices and offsets (below
- *    2^31: nodes a stage < 2^31, problem.c), _mm512_rcp14_pd is the
+ *    between doubles and int64 are exact below 2^51 in magnitude (node
+ *    indices and offsets: nodes a stage < 2^31, problem.c; NaN lanes are
+ *    never read), _mm512_rcp14_pd is the
  *    correctly rounded 1/x (the kernel refines it by Newton steps and
  *    needs a few ulps), and the epi32 operations on 512-bit vectors use
  *    their low eight lanes (the kernel's masks are 8-bit).
@@ -224,15 +225,13 @@ E8 double e8_mask_reduce_max_pd(unsigned k, e8d a)
 {
     return e8_reduce_max_pd(e8_mask_mov_pd(e8_set1_pd(-__builtin_inf()), k, a));
 }
-/* the profile's counters only */
+/* the profile's counters only; GCC's order (halves, quarters, pair) */
 E8 double e8_mask_reduce_add_pd(unsigned k, e8d a)
 {
-    double t[8], s = 0.0;
-    int l;
-    e8_storeu_pd(t, a);
-    for (l = 0; l < 8; l++)
-        s += (k >> l) & 1u ? t[l] : 0.0;
-    return s;
+    const e8d z = e8_mask_mov_pd(e8_setzero_pd(), k, a);
+    const __m256d x = _mm256_add_pd(z.hi, z.lo);
+    const __m128d b = _mm_add_pd(_mm256_extractf128_pd(x, 1), _mm256_castpd256_pd128(x));
+    return _mm_cvtsd_f64(b) + _mm_cvtsd_f64(_mm_unpackhi_pd(b, b));
 }
 
 /* ---- conversions ---- */
@@ -241,12 +240,21 @@ E8 __m256i e8_cvttpd_epi32(e8d a)
     return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm256_cvttpd_epi32(a.lo)),
                                    _mm256_cvttpd_epi32(a.hi), 1);
 }
-/* values in int32's range (node indices and offsets) */
+/* truncation, then the sum with 1.5 2^52 whose low bits are the
+ * integer: exact for |x| < 2^51 (node indices and offsets, and the walk's
+ * flat index a row off the grid) */
+E8 __m256i e8_cvtt64(__m256d x)
+{
+    const __m256d magic = _mm256_set1_pd(0x1.8p52);
+    const __m256d t = _mm256_add_pd(_mm256_round_pd(x, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC),
+                                    magic);
+    return _mm256_sub_epi64(_mm256_castpd_si256(t), _mm256_castpd_si256(magic));
+}
 E8 e8i e8_cvttpd_epi64(e8d a)
 {
     e8i r;
-    r.lo = _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(a.lo));
-    r.hi = _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(a.hi));
+    r.lo = e8_cvtt64(a.lo);
+    r.hi = e8_cvtt64(a.hi);
     return r;
 }
 E8 e8d e8_cvtepi32_pd(__m256i a)
@@ -263,17 +271,18 @@ E8 e8i e8_cvtepi32_epi64(__m256i a)
     r.hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(a, 1));
     return r;
 }
-/* int64 lanes in int32's range (node indices): their low halves */
-E8 __m128i e8_low32(__m256i a)
+/* the same sum backwards: exact for |v| < 2^51 (node indices) */
+E8 __m256d e8_cvt64pd(__m256i v)
 {
-    const __m256i p = _mm256_permutevar8x32_epi32(a, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6));
-    return _mm256_castsi256_si128(p);
+    const __m256d magic = _mm256_set1_pd(0x1.8p52);
+    return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_add_epi64(v, _mm256_castpd_si256(magic))),
+                         magic);
 }
 E8 e8d e8_cvtepi64_pd(e8i a)
 {
     e8d r;
-    r.lo = _mm256_cvtepi32_pd(e8_low32(a.lo));
-    r.hi = _mm256_cvtepi32_pd(e8_low32(a.hi));
+    r.lo = e8_cvt64pd(a.lo);
+    r.hi = e8_cvt64pd(a.hi);
     return r;
 }
 

@@ -206,18 +206,21 @@ void kern_intervals(const kern_grid *K, const kern_rows *R, const double *restri
 }
 
 /* The least of v[0..n-1] (+inf if none is less), by eight running
- * minima (a vector with the AVX-512 kernel). */
+ * minima (a vector with the eight-lane kernels). */
 double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
 {
     double m[8] = {INFINITY, INFINITY, INFINITY, INFINITY,
                    INFINITY, INFINITY, INFINITY, INFINITY};
     double r = INFINITY;
     int32_t q, k;
+    (void)K;
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512)
         return kern_min_avx512(v, n);
-#else
-    (void)K;
+#endif
+#if defined(JDT_HAVE_AVX2_KERNEL)
+    if (K->isa == KERN_ISA_AVX2)
+        return kern_min_avx2(v, n);
 #endif
     for (q = 0; q + 8 <= n; q += 8)
         for (k = 0; k < 8; k++)

@@ -44,7 +44,9 @@ if get_option('simd').allowed() and host_machine.cpu_family() == 'x86_64'
   have_avx2 = cc.compiles('''
     #include <immintrin.h>
     __attribute__((target("avx2,fma")))
-    double f(const double *v, __m256d x, __m256d m) {
+    double f(const double *v, __m256d x, __m256d m, __mmask8 k, __mmask16 w) {
+      if ((k & _MM_CMPINT_LE) != (w & _MM_CMPINT_NLE))
+        return 0.0;
       __m256d g = _mm256_mask_i64gather_pd(_mm256_setzero_pd(), v,
                                            _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(x)), m, 8);
       return _mm256_cvtsd_f64(_mm256_fnmadd_pd(g, x, _mm256_round_pd(x, 0x0b)));

@@ -27,6 +27,13 @@ kernel_exe = executable('test-kernel', 'test-kernel.c',
   link_with: libjdt.get_static_lib(),
   dependencies: [check_dep, m_dep, omp_dep])
 test('test-kernel', kernel_exe, suite: 'kernel', env: test_env, timeout: 600)
+# avx512_on_avx2.h's intrinsics against their semantics written out
+emul_exe = executable('test-emulation', 'test-emulation.c',
+  include_directories: [inc, include_directories('../libjdt')],
+  c_args: jdt_c_args,
+  link_with: libjdt.get_static_lib(),
+  dependencies: [m_dep])
+test('test-emulation', emul_exe, suite: 'kernel', env: test_env, timeout: 300)
 # the eight-lane kernels' AVX2 build on a CPU with AVX-512 too (skips
 # elsewhere: the plain run takes the CPU's best)
 test('test-kernel-avx2', kernel_exe, suite: 'kernel', env: test_env + ['JDT_KERNEL=avx2'],
