@@ -184,11 +184,19 @@ E8 void e8_mask_storeu_pd(double *p, unsigned k, e8d a)
     _mm256_maskstore_pd(p, _mm256_castpd_si256(e8_mlo(k)), a.lo);
     _mm256_maskstore_pd(p + 4, _mm256_castpd_si256(e8_mhi(k)), a.hi);
 }
-/* the predicate and the rounding are immediates: macros */
+/* the predicate and the rounding are immediates: macros.  NEQ_OQ
+ * (ordered and unequal) as LT or GT, the same lanes: valgrind (3.19)
+ * takes VCMPPD's NEQ_OQ for NEQ_UQ (true on NaN), which test-emulation
+ * catches under its valgrind setup; the choice folds at compile time. */
 #define e8_cmp_pd_mask(a, b, p)                                               \
     __extension__({                                                           \
         const e8d e8a_ = (a), e8b_ = (b);                                     \
-        e8_bits(_mm256_cmp_pd(e8a_.lo, e8b_.lo, p), _mm256_cmp_pd(e8a_.hi, e8b_.hi, p)); \
+        (p) == _CMP_NEQ_OQ                                                    \
+            ? e8_bits(_mm256_cmp_pd(e8a_.lo, e8b_.lo, _CMP_LT_OQ),            \
+                      _mm256_cmp_pd(e8a_.hi, e8b_.hi, _CMP_LT_OQ)) |          \
+                  e8_bits(_mm256_cmp_pd(e8a_.lo, e8b_.lo, _CMP_GT_OQ),        \
+                          _mm256_cmp_pd(e8a_.hi, e8b_.hi, _CMP_GT_OQ))        \
+            : e8_bits(_mm256_cmp_pd(e8a_.lo, e8b_.lo, p), _mm256_cmp_pd(e8a_.hi, e8b_.hi, p)); \
     })
 #define e8_mask_cmp_pd_mask(k, a, b, p) ((unsigned)(k) & e8_cmp_pd_mask(a, b, p))
 /* imm8 with scale 0 (the only one used): ROUNDPD's modes, same bits */
