@@ -71,19 +71,20 @@ E8 unsigned e8_bitsi(__m256i lo, __m256i hi)
 }
 
 /* ---- doubles ---- */
-#define E8_BIN(name, op)                                                      \
-    E8 e8d name(e8d a, e8d b)                                                 \
+/* a lane-wise operation of two vectors of type T (e8d or e8i) */
+#define E8_BIN(name, T, op)                                                   \
+    E8 T name(T a, T b)                                                       \
     {                                                                         \
-        e8d r;                                                                \
+        T r;                                                                  \
         r.lo = op(a.lo, b.lo);                                                \
         r.hi = op(a.hi, b.hi);                                                \
         return r;                                                             \
     }
-E8_BIN(e8_add_pd, _mm256_add_pd)
-E8_BIN(e8_sub_pd, _mm256_sub_pd)
-E8_BIN(e8_mul_pd, _mm256_mul_pd)
-E8_BIN(e8_min_pd, _mm256_min_pd)
-E8_BIN(e8_max_pd, _mm256_max_pd)
+E8_BIN(e8_add_pd, e8d, _mm256_add_pd)
+E8_BIN(e8_sub_pd, e8d, _mm256_sub_pd)
+E8_BIN(e8_mul_pd, e8d, _mm256_mul_pd)
+E8_BIN(e8_min_pd, e8d, _mm256_min_pd)
+E8_BIN(e8_max_pd, e8d, _mm256_max_pd)
 
 E8 e8d e8_set1_pd(double x)
 {
@@ -307,20 +308,8 @@ E8 e8i e8_setzero_si512(void)
     r.lo = r.hi = _mm256_setzero_si256();
     return r;
 }
-E8 e8i e8_add_epi64(e8i a, e8i b)
-{
-    e8i r;
-    r.lo = _mm256_add_epi64(a.lo, b.lo);
-    r.hi = _mm256_add_epi64(a.hi, b.hi);
-    return r;
-}
-E8 e8i e8_sub_epi64(e8i a, e8i b)
-{
-    e8i r;
-    r.lo = _mm256_sub_epi64(a.lo, b.lo);
-    r.hi = _mm256_sub_epi64(a.hi, b.hi);
-    return r;
-}
+E8_BIN(e8_add_epi64, e8i, _mm256_add_epi64)
+E8_BIN(e8_sub_epi64, e8i, _mm256_sub_epi64)
 /* where k's bit is set b, else a */
 E8 e8i e8_mask_blend_epi64(unsigned k, e8i a, e8i b)
 {
