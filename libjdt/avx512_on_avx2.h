@@ -85,6 +85,16 @@ E8_BIN(e8_sub_pd, e8d, _mm256_sub_pd)
 E8_BIN(e8_mul_pd, e8d, _mm256_mul_pd)
 E8_BIN(e8_min_pd, e8d, _mm256_min_pd)
 E8_BIN(e8_max_pd, e8d, _mm256_max_pd)
+/* a lane-wise operation of one vector of type Tin, as type Tout */
+#define E8_UN(name, Tout, Tin, op)                                            \
+    E8 Tout name(Tin a)                                                       \
+    {                                                                         \
+        Tout r;                                                               \
+        r.lo = op(a.lo);                                                      \
+        r.hi = op(a.hi);                                                      \
+        return r;                                                             \
+    }
+E8_UN(e8_sqrt_pd, e8d, e8d, _mm256_sqrt_pd)
 
 E8 e8d e8_set1_pd(double x)
 {
@@ -112,13 +122,6 @@ E8 e8d e8_abs_pd(e8d a)
     e8d r;
     r.lo = _mm256_andnot_pd(s, a.lo);
     r.hi = _mm256_andnot_pd(s, a.hi);
-    return r;
-}
-E8 e8d e8_sqrt_pd(e8d a)
-{
-    e8d r;
-    r.lo = _mm256_sqrt_pd(a.lo);
-    r.hi = _mm256_sqrt_pd(a.hi);
     return r;
 }
 /* the correctly rounded reciprocal, in place of the 14-bit estimate */
@@ -209,23 +212,19 @@ E8 void e8_mask_storeu_pd(double *p, unsigned k, e8d a)
         e8r_.hi = _mm256_round_pd(e8a_.hi, (r));                              \
         e8r_;                                                                 \
     })
-/* the minimum by _mm512_reduce_min_pd's tree (halves, then quarters,
- * then pairs), so that signed zeros come out the same */
-E8 double e8_reduce_min4(__m256d x)
-{
-    const __m128d a = _mm_min_pd(_mm256_extractf128_pd(x, 1), _mm256_castpd256_pd128(x));
-    return _mm_cvtsd_f64(_mm_min_pd(a, _mm_unpackhi_pd(a, a)));
-}
-E8 double e8_reduce_min_pd(e8d a)
-{
-    return e8_reduce_min4(_mm256_min_pd(a.hi, a.lo));
-}
-E8 double e8_reduce_max_pd(e8d a)
-{
-    const __m256d x = _mm256_max_pd(a.hi, a.lo);
-    const __m128d b = _mm_max_pd(_mm256_extractf128_pd(x, 1), _mm256_castpd256_pd128(x));
-    return _mm_cvtsd_f64(_mm_max_pd(b, _mm_unpackhi_pd(b, b)));
-}
+/* GCC's _mm512_reduce_*_pd tree: halves (hi op lo), quarters (hi op
+ * lo), then the pair ([0] op [1]), so that signed zeros (and sums) come
+ * out the same */
+#define E8_REDUCE(name, op)                                                   \
+    E8 double name(e8d a)                                                     \
+    {                                                                         \
+        const __m256d x = _mm256_##op##_pd(a.hi, a.lo);                       \
+        const __m128d b = _mm_##op##_pd(_mm256_extractf128_pd(x, 1), _mm256_castpd256_pd128(x)); \
+        return _mm_cvtsd_f64(_mm_##op##_pd(b, _mm_unpackhi_pd(b, b)));        \
+    }
+E8_REDUCE(e8_reduce_min_pd, min)
+E8_REDUCE(e8_reduce_max_pd, max)
+E8_REDUCE(e8_reduce_add_pd, add)
 E8 double e8_mask_reduce_min_pd(unsigned k, e8d a)
 {
     return e8_reduce_min_pd(e8_mask_mov_pd(e8_set1_pd(__builtin_inf()), k, a));
@@ -234,13 +233,10 @@ E8 double e8_mask_reduce_max_pd(unsigned k, e8d a)
 {
     return e8_reduce_max_pd(e8_mask_mov_pd(e8_set1_pd(-__builtin_inf()), k, a));
 }
-/* the profile's counters only; GCC's order (halves, quarters, pair) */
+/* the profile's counters only */
 E8 double e8_mask_reduce_add_pd(unsigned k, e8d a)
 {
-    const e8d z = e8_mask_mov_pd(e8_setzero_pd(), k, a);
-    const __m256d x = _mm256_add_pd(z.hi, z.lo);
-    const __m128d b = _mm_add_pd(_mm256_extractf128_pd(x, 1), _mm256_castpd256_pd128(x));
-    return _mm_cvtsd_f64(b) + _mm_cvtsd_f64(_mm_unpackhi_pd(b, b));
+    return e8_reduce_add_pd(e8_mask_mov_pd(e8_setzero_pd(), k, a));
 }
 
 /* ---- conversions ---- */
@@ -259,13 +255,7 @@ E8 __m256i e8_cvtt64(__m256d x)
                                     magic);
     return _mm256_sub_epi64(_mm256_castpd_si256(t), _mm256_castpd_si256(magic));
 }
-E8 e8i e8_cvttpd_epi64(e8d a)
-{
-    e8i r;
-    r.lo = e8_cvtt64(a.lo);
-    r.hi = e8_cvtt64(a.hi);
-    return r;
-}
+E8_UN(e8_cvttpd_epi64, e8i, e8d, e8_cvtt64)
 E8 e8d e8_cvtepi32_pd(__m256i a)
 {
     e8d r;
@@ -287,13 +277,7 @@ E8 __m256d e8_cvt64pd(__m256i v)
     return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_add_epi64(v, _mm256_castpd_si256(magic))),
                          magic);
 }
-E8 e8d e8_cvtepi64_pd(e8i a)
-{
-    e8d r;
-    r.lo = e8_cvt64pd(a.lo);
-    r.hi = e8_cvt64pd(a.hi);
-    return r;
-}
+E8_UN(e8_cvtepi64_pd, e8d, e8i, e8_cvt64pd)
 
 /* ---- int64 lanes ---- */
 E8 e8i e8_set1_epi64(long long x)
