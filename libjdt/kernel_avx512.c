@@ -729,6 +729,10 @@ typedef struct runs_cell {
     __mmask8 tiny;
 } runs_cell;
 
+#ifdef JDT_KERNEL_ON_AVX2
+#include "walk_avx2.h"
+#endif
+
 /* A row's constants for the run search: the positions' slopes per
  * control (the sign of 1/a1, sg) and their reciprocals; ok = 0 where it
  * does not apply (kern_runs_take). */
@@ -1368,6 +1372,13 @@ TGT INL void runs_walk_x(const kern_grid *K, const scan *s, const runs_row *rr,
         cap = 0;
     }
     /* pass 1: the runs in increasing control order, and the least bound */
+#ifdef JDT_KERNEL_ON_AVX2
+    it = runs_walk1_avx2(K, s, nearest, cap, &act, nbw, nbt, ii, jj, kk, fs, s0, x1, eps, ru,
+                         uv, dv, dc, gw, gt, sgq, sgnq, top_i, top_j, &Lmin, &mfs, &mcb, run,
+                         cell);
+    (void)lastw;
+    (void)eps2;
+#else
     for (it = 0; act && it < cap; it++) {
         KP_N(lane_steps, __builtin_popcount(act));
         const __m512d e = _mm512_min_pd(_mm512_min_pd(nbw, nbt), x1);
@@ -1427,6 +1438,7 @@ TGT INL void runs_walk_x(const kern_grid *K, const scan *s, const runs_row *rr,
         fs = fa;
         act = _mm512_mask_cmp_pd_mask(act, e, x1, _CMP_LT_OQ);
     }
+#endif
     if (phase == 1) {
         st->Lmin = Lmin;
         st->mfs = mfs;
