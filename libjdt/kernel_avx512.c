@@ -729,10 +729,6 @@ typedef struct runs_cell {
     __mmask8 tiny;
 } runs_cell;
 
-#ifdef JDT_KERNEL_ON_AVX2
-#include "walk_avx2.h"
-#endif
-
 /* A row's constants for the run search: the positions' slopes per
  * control (the sign of 1/a1, sg) and their reciprocals; ok = 0 where it
  * does not apply (kern_runs_take). */
@@ -852,6 +848,11 @@ typedef struct tight_run {
     __mmask8 inc, cv;
 } tight_run;
 
+/* the AVX2 build's run-search loops on 256-bit halves */
+#ifdef JDT_KERNEL_ON_AVX2
+#include "runs_avx2.h"
+#endif
+
 /* Bilinear pass 2 with a tight bound for each run whose bound is <= thr:
  * along a run the successor stays in one cell and its real positions are
  * affine in the control, so the blend of the cell's four V is a bilinear
@@ -902,6 +903,13 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
     tight_run tr[KERN_RUNS_MAX];
     int32_t r, nt = 0, k;
     /* pass 1: the quadratics, and the pick */
+#ifdef JDT_KERNEL_ON_AVX2
+    nt = runs_tight1_avx2(s, run, cell, it, good, thr0, x0, At, Bt, Aw, Bw, uv, dv, dc, eps,
+                          dround, dpos, BtBw, hdc, tr, &qb, &xb);
+    (void)r;
+    (void)one;
+    (void)two;
+#else
     for (r = 0; r < it; r++) {
         /* a run of bound +inf (every corner +inf, or off the grid) holds no
          * finite cost: it stays out even where thr0 overflowed to +inf
@@ -1018,6 +1026,7 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
             }
         }
     }
+#endif
     {
         /* pass 2: the exact cost at the pick (a control of the box) */
         const __mmask8 pm = (__mmask8)(_mm512_mask_cmp_pd_mask(good, qb, s->inf, _CMP_LT_OQ) &
