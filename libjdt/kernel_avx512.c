@@ -1964,11 +1964,15 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
              * the controls past its own cost more than its U (b0, or the
              * run search's cost), so they change neither its minimum nor
              * which index reaches it */
+            rows_load_nodes(R, t0, valid, th, &s);
+#ifdef JDT_KERNEL_ON_AVX2
+            runs_scan_avx2(&s, live, l2, h2, K->interp == JDT_INTERP_NEAREST, &vmin, &vidx);
+            goto store;
+#else
             const int32_t klo = (int32_t)_mm512_mask_reduce_min_pd(live, l2);
             const int32_t khi = (int32_t)_mm512_mask_reduce_max_pd(live, h2);
             __m512d P, x, y;
             __mmask8 boxed;
-            rows_load_nodes(R, t0, valid, th, &s);
             {
                 /* lanes far apart (the run search leaves a few controls a
                  * lane): each lane its own controls */
@@ -2004,6 +2008,7 @@ TGT void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *
             } else {
                 rows_loop(&s, live, klo, khi, 0, 0, &vmin, &vidx);
             }
+#endif
         }
     store:
         if (valid == 0xff) {

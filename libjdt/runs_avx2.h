@@ -1,8 +1,10 @@
 /*
  * runs_avx2.h - two loops of the run search for the AVX2 build of
  * kernel_avx512.c, written on 256-bit halves with the lane masks kept as
- * vectors: the walk (pass 1 of runs_walk_x) and the bilinear tight
- * bound's quadratics (pass 1 of runs_tight).
+ * vectors: the walk (pass 1 of runs_walk_x), the bilinear tight bound's
+ * quadratics (pass 1 of runs_tight) and the row kernel's scan of each
+ * vector's surviving controls (rows_loop and lanes_loop, each half over
+ * its own lanes' union or each lane its own).
  *
  * The emulation (avx512_on_avx2.h) turns each compare into an 8-bit mask
  * (two VMOVMSKPD, a shift and an OR) and each masked operation back into
@@ -364,6 +366,196 @@ W2 int32_t runs_tight1_avx2(const scan *s, const runs_run *run, const runs_cell 
     }
     return nt;
 }
+
+/* ---- the scan of a vector's surviving controls, a half at a time ---- */
+
+#define W2H(x) (h ? (x).hi : (x).lo)
+
+/* lanes(): alpha, P and the successor of controls t in half h, and the
+ * lanes of m in the box (all of m where boxed) */
+W2 __m256d w2_lanes(const scan *s, int h, __m256d t, __m256d m, __m256d *P, __m256d *th2,
+                    __m256d *w2, int boxed)
+{
+    const bcast *c = &s->c;
+    const __m256d alpha = _mm256_mul_pd(_mm256_sub_pd(t, W2H(c->a0)), W2H(c->ia1));
+    *th2 = _mm256_add_pd(W2H(c->thw), _mm256_mul_pd(alpha, W2H(c->h2)));
+    *w2 = _mm256_add_pd(W2H(c->w), _mm256_mul_pd(alpha, W2H(c->dt)));
+    *P = _mm256_add_pd(W2H(c->q0),
+                       _mm256_mul_pd(alpha, _mm256_add_pd(W2H(c->q1), _mm256_mul_pd(alpha, W2H(c->q2)))));
+    if (boxed)
+        return m;
+    m = _mm256_and_pd(m, _mm256_cmp_pd(*th2, W2H(c->thmin), _CMP_GE_OQ));
+    m = _mm256_and_pd(m, _mm256_cmp_pd(*th2, W2H(c->thmax), _CMP_LE_OQ));
+    m = _mm256_and_pd(m, _mm256_cmp_pd(*w2, W2H(c->wmin), _CMP_GE_OQ));
+    return _mm256_and_pd(m, _mm256_cmp_pd(*w2, W2H(c->wmax), _CMP_LE_OQ));
+}
+
+/* lookup_blend(r0, r1, f) as kernel_avx512.c's blend() */
+W2 __m256d w2_blend(__m256d r0, __m256d r1, __m256d f)
+{
+    const __m256d one = _mm256_set1_pd(1.0);
+    __m256d a = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, f), r0), _mm256_mul_pd(f, r1));
+    a = _mm256_blendv_pd(a, r1, _mm256_cmp_pd(f, one, _CMP_GE_OQ));
+    return _mm256_blendv_pd(a, r0, _mm256_cmp_pd(f, _mm256_setzero_pd(), _CMP_LE_OQ));
+}
+
+/* cost_of() in half h: dt P + V_{k+1} at controls t, +inf outside m or
+ * the box */
+W2 __m256d w2_cost(const scan *s, int h, __m256d t, __m256d m, int nearest, int boxed)
+{
+    const bcast *c = &s->c;
+    const __m256d inf = _mm256_set1_pd(INFINITY);
+    __m256d P, th2, w2, v;
+    const __m256d in = w2_lanes(s, h, t, m, &P, &th2, &w2, boxed);
+    if (nearest) {
+        const __m256d half = _mm256_set1_pd(0.5);
+        const __m256d fi = _mm256_round_pd(
+            _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(th2, W2H(c->thmin)), W2H(s->ihth)), half),
+            _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+        const __m256d fj = _mm256_round_pd(
+            _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(w2, W2H(c->wmin)), W2H(s->ihw)), half),
+            _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+        v = e8_gather4(inf, s->V, e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj)), in);
+    } else {
+        const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+        const __m256d ux = _mm256_mul_pd(_mm256_sub_pd(th2, W2H(c->thmin)), W2H(s->ihth));
+        const __m256d uy = _mm256_mul_pd(_mm256_sub_pd(w2, W2H(c->wmin)), W2H(s->ihw));
+        const __m256d fi = _mm256_min_pd(_mm256_round_pd(ux, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC),
+                                         W2H(s->ilimd));
+        const __m256d fj = _mm256_min_pd(_mm256_round_pd(uy, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC),
+                                         W2H(s->jlimd));
+        const __m256d fx = _mm256_min_pd(_mm256_sub_pd(ux, fi), one);
+        const __m256d fy = _mm256_min_pd(_mm256_sub_pd(uy, fj), one);
+        const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj));
+        const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
+        const __m256d r00 = e8_gather4(zero, s->V, o, in);
+        const __m256d r01 = e8_gather4(zero, s->V + 1, o, in);
+        const __m256d r10 = e8_gather4(zero, s->V, o1, in);
+        const __m256d r11 = e8_gather4(zero, s->V + 1, o1, in);
+        v = w2_blend(w2_blend(r00, r01, fy), w2_blend(r10, r11, fy), fx);
+    }
+    return _mm256_blendv_pd(inf, _mm256_add_pd(_mm256_mul_pd(W2H(c->dt), P), v), in);
+}
+
+/* rows_loop (each lane controls klo..khi, t = tau[k]) or lanes_loop
+ * (each lane its own l2..h2 in `steps` steps, t = tau0 + u hu) in half
+ * h: two running minima of the even and odd steps, each with the strict
+ * <, merged with equal costs to the lower index (merge2) */
+W2 void w2_loop(const scan *s, int h, __m256d live, int own, int32_t klo, int32_t khi,
+                __m256d l2, __m256d h2, int32_t steps, int nearest, int boxed, __m256d *vmin,
+                __m256d *vidx)
+{
+    const __m256d one = _mm256_set1_pd(1.0), inf = _mm256_set1_pd(INFINITY);
+    const __m256d tau0 = W2H(s->tau0), hu = W2H(s->hu);
+    __m256d amin = *vmin, aidx = *vidx, bmin = inf, bidx = _mm256_set1_pd(-1.0);
+    __m256d u = own ? l2 : _mm256_set1_pd((double)klo);
+    const int32_t n = own ? steps : khi - klo + 1;
+    int32_t k;
+    for (k = 0; k + 1 < n; k += 2) {
+        const __m256d u1 = _mm256_add_pd(u, one);
+        __m256d ca, cb, la, lb;
+        if (own) {
+            const __m256d ma = _mm256_and_pd(live, _mm256_cmp_pd(u, h2, _CMP_LE_OQ));
+            const __m256d mb = _mm256_and_pd(live, _mm256_cmp_pd(u1, h2, _CMP_LE_OQ));
+            ca = w2_cost(s, h, _mm256_add_pd(tau0, _mm256_mul_pd(u, hu)), ma, nearest, boxed);
+            cb = w2_cost(s, h, _mm256_add_pd(tau0, _mm256_mul_pd(u1, hu)), mb, nearest, boxed);
+        } else {
+            ca = w2_cost(s, h, _mm256_set1_pd(s->tau[klo + k]), live, nearest, boxed);
+            cb = w2_cost(s, h, _mm256_set1_pd(s->tau[klo + k + 1]), live, nearest, boxed);
+        }
+        la = _mm256_cmp_pd(ca, amin, _CMP_LT_OQ);
+        lb = _mm256_cmp_pd(cb, bmin, _CMP_LT_OQ);
+        amin = _mm256_blendv_pd(amin, ca, la);
+        aidx = _mm256_blendv_pd(aidx, u, la);
+        bmin = _mm256_blendv_pd(bmin, cb, lb);
+        bidx = _mm256_blendv_pd(bidx, u1, lb);
+        u = _mm256_add_pd(u1, one);
+    }
+    if (k < n) {
+        __m256d ca, la;
+        if (own)
+            ca = w2_cost(s, h, _mm256_add_pd(tau0, _mm256_mul_pd(u, hu)),
+                         _mm256_and_pd(live, _mm256_cmp_pd(u, h2, _CMP_LE_OQ)), nearest, boxed);
+        else
+            ca = w2_cost(s, h, _mm256_set1_pd(s->tau[klo + k]), live, nearest, boxed);
+        la = _mm256_cmp_pd(ca, amin, _CMP_LT_OQ);
+        amin = _mm256_blendv_pd(amin, ca, la);
+        aidx = _mm256_blendv_pd(aidx, u, la);
+    }
+    {
+        /* merge2: b's where it is less, or equal with a lower index */
+        const __m256d lt = _mm256_or_pd(
+            _mm256_cmp_pd(bmin, amin, _CMP_LT_OQ),
+            _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(bmin, amin, _CMP_EQ_OQ),
+                                        _mm256_cmp_pd(bidx, aidx, _CMP_LT_OQ)),
+                          _mm256_cmp_pd(bidx, _mm256_setzero_pd(), _CMP_GE_OQ)));
+        *vmin = _mm256_blendv_pd(amin, bmin, lt);
+        *vidx = _mm256_blendv_pd(aidx, bidx, lt);
+    }
+}
+
+/* The scan of the lanes in live (their controls l2..h2) in each half
+ * that has one: the half's union of them, or each lane its own where the
+ * longest is shorter than the union (the controls past a lane's own cost
+ * more than its bound, so either gives its minimum and the first index
+ * that reaches it, as the eight-lane scan does with all eight lanes);
+ * the box test dropped where both ends of every live lane's controls are
+ * in the box.  Into vmin, vidx, which hold the lanes' state before. */
+W2 void runs_scan_avx2(const scan *s, __mmask8 live8, e8d l2, e8d h2, int nearest, e8d *vmin,
+                       e8d *vidx)
+{
+    int h;
+    for (h = 0; h < 2; h++) {
+        const unsigned lb = h ? (live8 >> 4) & 15u : live8 & 15u;
+        const __m256d live = h ? e8_mhi(live8) : e8_mlo(live8);
+        const __m256d L = W2H(l2), H = W2H(h2);
+        double lo4[4], hi4[4];
+        double klo = INFINITY, khi = -INFINITY, span = -INFINITY;
+        __m256d P, x, y, vm = W2H(*vmin), vi = W2H(*vidx);
+        int q, own, boxed;
+        if (!lb)
+            continue;
+        _mm256_storeu_pd(lo4, L);
+        _mm256_storeu_pd(hi4, H);
+        for (q = 0; q < 4; q++)
+            if ((lb >> q) & 1u) {
+                klo = lo4[q] < klo ? lo4[q] : klo;
+                khi = hi4[q] > khi ? hi4[q] : khi;
+                span = hi4[q] - lo4[q] > span ? hi4[q] - lo4[q] : span;
+            }
+        own = 1 + (int32_t)span < (int32_t)khi - (int32_t)klo + 1;
+        if (own) {
+            const __m256d a = w2_lanes(s, h, _mm256_add_pd(W2H(s->tau0), _mm256_mul_pd(L, W2H(s->hu))),
+                                       live, &P, &x, &y, 0);
+            const __m256d b = w2_lanes(s, h, _mm256_add_pd(W2H(s->tau0), _mm256_mul_pd(H, W2H(s->hu))),
+                                       live, &P, &x, &y, 0);
+            boxed = (unsigned)_mm256_movemask_pd(_mm256_and_pd(a, b)) == lb;
+        } else {
+            const __m256d a = w2_lanes(s, h, _mm256_set1_pd(s->tau[(int32_t)klo]), live, &P, &x, &y, 0);
+            const __m256d b = w2_lanes(s, h, _mm256_set1_pd(s->tau[(int32_t)khi]), live, &P, &x, &y, 0);
+            boxed = (unsigned)_mm256_movemask_pd(_mm256_and_pd(a, b)) == lb;
+        }
+        if (nearest) {
+            if (boxed)
+                w2_loop(s, h, live, own, (int32_t)klo, (int32_t)khi, L, H, 1 + (int32_t)span, 1, 1, &vm, &vi);
+            else
+                w2_loop(s, h, live, own, (int32_t)klo, (int32_t)khi, L, H, 1 + (int32_t)span, 1, 0, &vm, &vi);
+        } else {
+            if (boxed)
+                w2_loop(s, h, live, own, (int32_t)klo, (int32_t)khi, L, H, 1 + (int32_t)span, 0, 1, &vm, &vi);
+            else
+                w2_loop(s, h, live, own, (int32_t)klo, (int32_t)khi, L, H, 1 + (int32_t)span, 0, 0, &vm, &vi);
+        }
+        if (h) {
+            vmin->hi = vm;
+            vidx->hi = vi;
+        } else {
+            vmin->lo = vm;
+            vidx->lo = vi;
+        }
+    }
+}
+#undef W2H
 
 #undef W2
 #endif
