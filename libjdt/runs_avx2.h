@@ -1,5 +1,5 @@
 /*
- * runs_avx2.h - two loops of the run search for the AVX2 build of
+ * runs_avx2.h - three loops of the run search for the AVX2 build of
  * kernel_avx512.c, written on 256-bit halves with the lane masks kept as
  * vectors: the walk (pass 1 of runs_walk_x), the bilinear tight bound's
  * quadratics (pass 1 of runs_tight) and the row kernel's scan of each
@@ -25,19 +25,24 @@
  *    are the same bits in every lane that was active at that run.
  *  - Each half walks until its own four lanes stop.  A run at which a
  *    lane is not active has the bound +inf, as the eight-lane loop gives
- *    it, and what follows reads such a run only through that bound (pass
- *    2 keeps the runs whose bound is at most a finite cost; runs_tight
- *    also needs it under +inf); its other fields are +inf here, its cell
- *    (0, 0) and not tiny, where the eight-lane loop left whatever the
- *    lane's stepping gave.
+ *    it, and what follows reads such a run only through that bound
+ *    (runs_tight takes only runs under +inf; nearest pass 2 those at most
+ *    the threshold, which is +inf only where the first cost is, and then
+ *    the reach leaves the walk's controls the lane's own and the hull is
+ *    clipped to them); its other fields are +inf here, its cell (0, 0)
+ *    and not tiny, where the eight-lane loop left whatever the lane's
+ *    stepping gave.
  *  - runs_tight's entries are the eight-lane loop's: one for each run
  *    with a lane in inc, the same bits in the lanes that form its
- *    quadratic (tl: inc and not tiny); in the others M, zv, ia2, Qv and
- *    dl are 0 here (the eight-lane loop leaves them as they were), which
- *    nothing reads: pass 3 takes them in cv only, and cv is in tl.
+ *    quadratic (tl: inc and not tiny); in a half with no lane in tl, M,
+ *    zv, ia2, Qv and dl are 0 here (the eight-lane loop computes them
+ *    for every lane of a run with a lane in tl, and leaves them as they
+ *    were in a run with none), which nothing reads: pass 3 takes them in
+ *    cv only, and cv is in tl.
  *  - The node indices are compared unsigned (a row or column off the grid
  *    on either side fails), as _mm512_mask_cmp_epu64_mask does.
- *  - The gathers read no lane outside their mask (e8_gather4).
+ *  - The gathers read no lane outside their mask (e8_g64: four loads, or
+ *    VGATHER under -DE8_HW_GATHER, as the emulation's).
  * Included by kernel_avx512.c in its AVX2 build only (JDT_KERNEL_ON_AVX2),
  * after avx512_on_avx2.h and the run search's types.
  */
@@ -63,11 +68,11 @@ W2 __m256d w2_node(const kern_grid *K, const scan *s, int h, __m256d m, __m256i 
     const __m256d inf = _mm256_set1_pd(INFINITY);
     m = _mm256_and_pd(m, _mm256_and_pd(w2_le_u(i, tis, sb), w2_le_u(j, tjs, sb)));
     if (nearest)
-        return e8_gather4(inf, s->V, k, m);
+        return e8_g64(inf, s->V, k, m, 8);
     /* bilinear: a position at n - 1 reads cell n - 2 */
     k = _mm256_sub_epi64(k, _mm256_and_si256(_mm256_cmpeq_epi64(i, ti), h ? s->nwq.hi : s->nwq.lo));
     k = _mm256_sub_epi64(k, _mm256_and_si256(_mm256_cmpeq_epi64(j, tj), _mm256_set1_epi64x(1)));
-    return e8_gather4(inf, K->C, k, m);
+    return e8_g64(inf, K->C, k, m, 8);
 }
 
 W2 unsigned w2_bits(__m256d lo, __m256d hi)
@@ -77,8 +82,9 @@ W2 unsigned w2_bits(__m256d lo, __m256d hi)
 
 /* One half's walk: four lanes, from their state in; the runs' lanes of
  * this half (run, cell), the least bound and its run, and the active
- * lanes out; returns the steps taken. */
-W2 int32_t w2_half(const kern_grid *K, const scan *s, int nearest, int h, int32_t cap,
+ * lanes out; returns the steps taken.  The high half (h 1) runs after
+ * the low one, which took nlo steps. */
+W2 int32_t w2_half(const kern_grid *K, const scan *s, int nearest, int h, int32_t nlo, int32_t cap,
                    __m256d *actp, __m256d nbw, __m256d nbt, __m256i ii, __m256i jj, __m256i kk,
                    __m256d fs, __m256d s0, __m256d x1, __m256d eps, __m256d ru, __m256d uv,
                    __m256d dv, __m256d dc, __m256d gw, __m256d gt, __m256i sg, __m256i sgn,
@@ -108,7 +114,10 @@ W2 int32_t w2_half(const kern_grid *K, const scan *s, int nearest, int h, int32_
                 cell[it].i.hi = ii;
                 cell[it].j.hi = jj;
                 cell[it].e.hi = e;
-                cell[it].tiny = (__mmask8)((cell[it].tiny & 15u) | ((unsigned)_mm256_movemask_pd(tiny) << 4));
+                /* the low half's bits where it reached this run (it walks
+                 * first), else none yet (w2_tail keeps them 0) */
+                cell[it].tiny = (__mmask8)((it < nlo ? cell[it].tiny & 15u : 0u) |
+                                           ((unsigned)_mm256_movemask_pd(tiny) << 4));
             } else {
                 cell[it].i.lo = ii;
                 cell[it].j.lo = jj;
@@ -208,10 +217,10 @@ W2 int32_t runs_walk1_avx2(const kern_grid *K, const scan *s, int nearest, int32
     const unsigned a = *actp;
     __m256d al = e8_mlo(a), ah = e8_mhi(a);
     int32_t nl, nh;
-    nl = w2_half(K, s, nearest, 0, cap, &al, nbw.lo, nbt.lo, ii.lo, jj.lo, kk.lo, fs.lo, s0.lo,
+    nl = w2_half(K, s, nearest, 0, 0, cap, &al, nbw.lo, nbt.lo, ii.lo, jj.lo, kk.lo, fs.lo, s0.lo,
                  x1.lo, eps.lo, ru.lo, uv.lo, dv.lo, dc.lo, gw.lo, gt.lo, sgq.lo, sgnq.lo,
                  top_i.lo, top_j.lo, &Lminp->lo, &mfsp->lo, &mcbp->lo, run, cell);
-    nh = w2_half(K, s, nearest, 1, cap, &ah, nbw.hi, nbt.hi, ii.hi, jj.hi, kk.hi, fs.hi, s0.hi,
+    nh = w2_half(K, s, nearest, 1, nl, cap, &ah, nbw.hi, nbt.hi, ii.hi, jj.hi, kk.hi, fs.hi, s0.hi,
                  x1.hi, eps.hi, ru.hi, uv.hi, dv.hi, dc.hi, gw.hi, gt.hi, sgq.hi, sgnq.hi,
                  top_i.hi, top_j.hi, &Lminp->hi, &mfsp->hi, &mcbp->hi, run, cell);
     if (nl < nh)
@@ -241,10 +250,10 @@ W2 void w2_tight_half(const scan *s, const runs_cell *cell, int32_t r, int h, __
     const __m256d cj = _mm256_min_pd(e8_cvt64pd(cj64), h ? s->jlimd.hi : s->jlimd.lo);
     const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(ci, h ? s->nwd.hi : s->nwd.lo), cj));
     const __m256i o1 = _mm256_add_epi64(o, h ? s->nwq.hi : s->nwq.lo);
-    const __m256d r00 = e8_gather4(zero, s->V, o, tl);
-    const __m256d r01 = e8_gather4(zero, s->V + 1, o, tl);
-    const __m256d r10 = e8_gather4(zero, s->V, o1, tl);
-    const __m256d r11 = e8_gather4(zero, s->V + 1, o1, tl);
+    const __m256d r00 = e8_g64(zero, s->V, o, tl, 8);
+    const __m256d r01 = e8_g64(zero, s->V + 1, o, tl, 8);
+    const __m256d r10 = e8_g64(zero, s->V, o1, tl, 8);
+    const __m256d r11 = e8_g64(zero, s->V + 1, o1, tl, 8);
     const __m256d S = _mm256_add_pd(_mm256_add_pd(W2ABS(r00), W2ABS(r01)),
                                     _mm256_add_pd(W2ABS(r10), W2ABS(r11)));
     /* the four corners finite */
@@ -415,7 +424,7 @@ W2 __m256d w2_cost(const scan *s, int h, __m256d t, __m256d m, int nearest, int 
         const __m256d fj = _mm256_round_pd(
             _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(w2, W2H(c->wmin)), W2H(s->ihw)), half),
             _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
-        v = e8_gather4(inf, s->V, e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj)), in);
+        v = e8_g64(inf, s->V, e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj)), in, 8);
     } else {
         const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
         const __m256d ux = _mm256_mul_pd(_mm256_sub_pd(th2, W2H(c->thmin)), W2H(s->ihth));
@@ -428,10 +437,10 @@ W2 __m256d w2_cost(const scan *s, int h, __m256d t, __m256d m, int nearest, int 
         const __m256d fy = _mm256_min_pd(_mm256_sub_pd(uy, fj), one);
         const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj));
         const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
-        const __m256d r00 = e8_gather4(zero, s->V, o, in);
-        const __m256d r01 = e8_gather4(zero, s->V + 1, o, in);
-        const __m256d r10 = e8_gather4(zero, s->V, o1, in);
-        const __m256d r11 = e8_gather4(zero, s->V + 1, o1, in);
+        const __m256d r00 = e8_g64(zero, s->V, o, in, 8);
+        const __m256d r01 = e8_g64(zero, s->V + 1, o, in, 8);
+        const __m256d r10 = e8_g64(zero, s->V, o1, in, 8);
+        const __m256d r11 = e8_g64(zero, s->V + 1, o1, in, 8);
         v = w2_blend(w2_blend(r00, r01, fy), w2_blend(r10, r11, fy), fx);
     }
     return _mm256_blendv_pd(inf, _mm256_add_pd(_mm256_mul_pd(W2H(c->dt), P), v), in);
