@@ -50,6 +50,8 @@
 #define JDT_RUNS_AVX2_H
 
 #define W2 static inline __attribute__((always_inline, target("avx2,fma")))
+/* half h (0 low, 1 high) of an e8d or e8i lvalue, itself an lvalue */
+#define W2H(x) (*(h ? &(x).hi : &(x).lo))
 
 /* the unsigned a <= b of int64 lanes, as lanes of all ones: b holds
  * top ^ sign (sb the sign bit) */
@@ -70,7 +72,7 @@ W2 __m256d w2_node(const kern_grid *K, const scan *s, int h, __m256d m, __m256i 
     if (nearest)
         return e8_g64(inf, s->V, k, m, 8);
     /* bilinear: a position at n - 1 reads cell n - 2 */
-    k = _mm256_sub_epi64(k, _mm256_and_si256(_mm256_cmpeq_epi64(i, ti), h ? s->nwq.hi : s->nwq.lo));
+    k = _mm256_sub_epi64(k, _mm256_and_si256(_mm256_cmpeq_epi64(i, ti), W2H(s->nwq)));
     k = _mm256_sub_epi64(k, _mm256_and_si256(_mm256_cmpeq_epi64(j, tj), _mm256_set1_epi64x(1)));
     return e8_g64(inf, K->C, k, m, 8);
 }
@@ -110,20 +112,14 @@ W2 int32_t w2_half(const kern_grid *K, const scan *s, int nearest, int h, int32_
         __m256d LB, lt;
         KP_N(lane_steps, __builtin_popcount((unsigned)_mm256_movemask_pd(act)));
         if (!nearest) {
-            if (h) {
-                cell[it].i.hi = ii;
-                cell[it].j.hi = jj;
-                cell[it].e.hi = e;
-                /* the low half's bits where it reached this run (it walks
-                 * first), else none yet (w2_tail keeps them 0) */
-                cell[it].tiny = (__mmask8)((it < nlo ? cell[it].tiny & 15u : 0u) |
-                                           ((unsigned)_mm256_movemask_pd(tiny) << 4));
-            } else {
-                cell[it].i.lo = ii;
-                cell[it].j.lo = jj;
-                cell[it].e.lo = e;
-                cell[it].tiny = (__mmask8)_mm256_movemask_pd(tiny);
-            }
+            W2H(cell[it].i) = ii;
+            W2H(cell[it].j) = jj;
+            W2H(cell[it].e) = e;
+            /* the high half adds its bits to the low half's where that
+             * reached this run (it walks first; else w2_tail keeps them 0) */
+            cell[it].tiny = (__mmask8)(h ? (it < nlo ? cell[it].tiny & 15u : 0u) |
+                                               ((unsigned)_mm256_movemask_pd(tiny) << 4)
+                                         : (unsigned)_mm256_movemask_pd(tiny));
         }
         if (!_mm256_testz_pd(tiny, tiny)) {
             /* the corner node of the other order too: (i + di, j - di),
@@ -147,17 +143,10 @@ W2 int32_t w2_half(const kern_grid *K, const scan *s, int nearest, int h, int32_
         Lmin = _mm256_blendv_pd(Lmin, LB, lt);
         mfs = _mm256_blendv_pd(mfs, fs, lt);
         mcb = _mm256_blendv_pd(mcb, cb, lt);
-        if (h) {
-            run[it].lb.hi = LB;
-            run[it].fs.hi = fs;
-            run[it].cb.hi = cb;
-            run[it].v.hi = Vr;
-        } else {
-            run[it].lb.lo = LB;
-            run[it].fs.lo = fs;
-            run[it].cb.lo = cb;
-            run[it].v.lo = Vr;
-        }
+        W2H(run[it].lb) = LB;
+        W2H(run[it].fs) = fs;
+        W2H(run[it].cb) = cb;
+        W2H(run[it].v) = Vr;
         /* the next run */
         nbw = _mm256_blendv_pd(nbw, _mm256_add_pd(nbw, gw), mw);
         nbt = _mm256_blendv_pd(_mm256_add_pd(nbt, gt), nbt, mw);
@@ -184,21 +173,11 @@ W2 void w2_tail(int nearest, int h, int32_t it0, int32_t it1, runs_run *run, run
     const __m256d inf = _mm256_set1_pd(INFINITY);
     int32_t it;
     for (it = it0; it < it1; it++) {
-        if (h) {
-            run[it].lb.hi = run[it].fs.hi = run[it].cb.hi = run[it].v.hi = inf;
-        } else {
-            run[it].lb.lo = run[it].fs.lo = run[it].cb.lo = run[it].v.lo = inf;
-        }
+        W2H(run[it].lb) = W2H(run[it].fs) = W2H(run[it].cb) = W2H(run[it].v) = inf;
         if (!nearest) {
-            if (h) {
-                cell[it].i.hi = cell[it].j.hi = _mm256_setzero_si256();
-                cell[it].e.hi = inf;
-                cell[it].tiny &= 15u;
-            } else {
-                cell[it].i.lo = cell[it].j.lo = _mm256_setzero_si256();
-                cell[it].e.lo = inf;
-                cell[it].tiny &= 0xf0u;
-            }
+            W2H(cell[it].i) = W2H(cell[it].j) = _mm256_setzero_si256();
+            W2H(cell[it].e) = inf;
+            cell[it].tiny &= h ? 15u : 0xf0u;
         }
     }
 }
@@ -245,11 +224,10 @@ W2 void w2_tight_half(const scan *s, const runs_cell *cell, int32_t r, int h, __
     const __m256d inf = _mm256_set1_pd(INFINITY), sgn = _mm256_set1_pd(-0.0);
     const __m256d tiny_m = _mm256_set1_pd(1e-12), big_m = _mm256_set1_pd(1e-9);
 #define W2ABS(x) _mm256_andnot_pd(sgn, (x))
-    const __m256i ci64 = h ? cell[r].i.hi : cell[r].i.lo, cj64 = h ? cell[r].j.hi : cell[r].j.lo;
-    const __m256d ci = _mm256_min_pd(e8_cvt64pd(ci64), h ? s->ilimd.hi : s->ilimd.lo);
-    const __m256d cj = _mm256_min_pd(e8_cvt64pd(cj64), h ? s->jlimd.hi : s->jlimd.lo);
-    const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(ci, h ? s->nwd.hi : s->nwd.lo), cj));
-    const __m256i o1 = _mm256_add_epi64(o, h ? s->nwq.hi : s->nwq.lo);
+    const __m256d ci = _mm256_min_pd(e8_cvt64pd(W2H(cell[r].i)), W2H(s->ilimd));
+    const __m256d cj = _mm256_min_pd(e8_cvt64pd(W2H(cell[r].j)), W2H(s->jlimd));
+    const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(ci, W2H(s->nwd)), cj));
+    const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
     const __m256d r00 = e8_g64(zero, s->V, o, tl, 8);
     const __m256d r01 = e8_g64(zero, s->V + 1, o, tl, 8);
     const __m256d r10 = e8_g64(zero, s->V, o1, tl, 8);
@@ -258,8 +236,8 @@ W2 void w2_tight_half(const scan *s, const runs_cell *cell, int32_t r, int h, __
                                     _mm256_add_pd(W2ABS(r10), W2ABS(r11)));
     /* the four corners finite */
     const __m256d tf = _mm256_and_pd(tl, _mm256_cmp_pd(S, inf, _CMP_LT_OQ));
-    const __m256d s0r = r ? (h ? cell[r - 1].e.hi : cell[r - 1].e.lo) : x0;
-    const __m256d ce = h ? cell[r].e.hi : cell[r].e.lo;
+    const __m256d s0r = r ? W2H(cell[r - 1].e) : x0;
+    const __m256d ce = W2H(cell[r].e);
     const __m256d edge = _mm256_or_pd(_mm256_cmp_pd(_mm256_sub_pd(fs, s0r), eps, _CMP_LT_OQ),
                                       _mm256_cmp_pd(_mm256_sub_pd(ce, cb), eps, _CMP_LT_OQ));
     const __m256d dp = _mm256_blendv_pd(dround, dpos, edge);
@@ -321,10 +299,9 @@ W2 void w2_tight_half(const scan *s, const runs_cell *cell, int32_t r, int h, __
 
 /* runs_tight's pass 1 (the quadratics, and the pick) over runs 0..it-1
  * into tr, as the eight-lane loop fills it: an entry for each run with a
- * lane in inc, its lanes' fields where they are in tl (inc and not tiny;
- * the others' M, zv, ia2, Qv and dl are 0 here, which the eight-lane
- * loop leaves as they were, and nothing reads: pass 3 takes them only in
- * cv); a half with no lane in tl skips the quadratic.  Returns the
+ * lane in inc, its lanes' fields where they are in tl (inc and not tiny);
+ * a half with no lane in tl skips the quadratic and has M, zv, ia2, Qv
+ * and dl 0 (the header's invariants: nothing reads them).  Returns the
  * entries. */
 W2 int32_t runs_tight1_avx2(const scan *s, const runs_run *run, const runs_cell *cell,
                             int32_t it, __mmask8 good, e8d thr0, e8d x0, e8d At, e8d Bt,
@@ -377,8 +354,6 @@ W2 int32_t runs_tight1_avx2(const scan *s, const runs_run *run, const runs_cell 
 }
 
 /* ---- the scan of a vector's surviving controls, a half at a time ---- */
-
-#define W2H(x) (h ? (x).hi : (x).lo)
 
 /* lanes(): alpha, P and the successor of controls t in half h, and the
  * lanes of m in the box (all of m where boxed) */
@@ -555,16 +530,10 @@ W2 void runs_scan_avx2(const scan *s, __mmask8 live8, e8d l2, e8d h2, int neares
             else
                 w2_loop(s, h, live, own, (int32_t)klo, (int32_t)khi, L, H, 1 + (int32_t)span, 0, 0, &vm, &vi);
         }
-        if (h) {
-            vmin->hi = vm;
-            vidx->hi = vi;
-        } else {
-            vmin->lo = vm;
-            vidx->lo = vi;
-        }
+        W2H(*vmin) = vm;
+        W2H(*vidx) = vi;
     }
 }
 #undef W2H
-
 #undef W2
 #endif
