@@ -77,6 +77,20 @@ W2 __m256d w2_node(const kern_grid *K, const scan *s, int h, __m256d m, __m256i 
     return e8_g64(inf, K->C, k, m, 8);
 }
 
+/* The four corners r[0..3] = V at (i, j), (i, j + 1), (i + 1, j),
+ * (i + 1, j + 1) of the cells (fi, fj) (integral doubles) in half h, 0
+ * outside m: cost_bilinear's and runs_tight's reads */
+W2 void w2_cell(const scan *s, int h, __m256d fi, __m256d fj, __m256d m, __m256d r[4])
+{
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj));
+    const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
+    r[0] = e8_g64(zero, s->V, o, m, 8);
+    r[1] = e8_g64(zero, s->V + 1, o, m, 8);
+    r[2] = e8_g64(zero, s->V, o1, m, 8);
+    r[3] = e8_g64(zero, s->V + 1, o1, m, 8);
+}
+
 W2 unsigned w2_bits(__m256d lo, __m256d hi)
 {
     return (unsigned)_mm256_movemask_pd(lo) | ((unsigned)_mm256_movemask_pd(hi) << 4);
@@ -226,12 +240,9 @@ W2 void w2_tight_half(const scan *s, const runs_cell *cell, int32_t r, int h, __
 #define W2ABS(x) _mm256_andnot_pd(sgn, (x))
     const __m256d ci = _mm256_min_pd(e8_cvt64pd(W2H(cell[r].i)), W2H(s->ilimd));
     const __m256d cj = _mm256_min_pd(e8_cvt64pd(W2H(cell[r].j)), W2H(s->jlimd));
-    const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(ci, W2H(s->nwd)), cj));
-    const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
-    const __m256d r00 = e8_g64(zero, s->V, o, tl, 8);
-    const __m256d r01 = e8_g64(zero, s->V + 1, o, tl, 8);
-    const __m256d r10 = e8_g64(zero, s->V, o1, tl, 8);
-    const __m256d r11 = e8_g64(zero, s->V + 1, o1, tl, 8);
+    __m256d rc[4];
+    w2_cell(s, h, ci, cj, tl, rc);
+    const __m256d r00 = rc[0], r01 = rc[1], r10 = rc[2], r11 = rc[3];
     const __m256d S = _mm256_add_pd(_mm256_add_pd(W2ABS(r00), W2ABS(r01)),
                                     _mm256_add_pd(W2ABS(r10), W2ABS(r11)));
     /* the four corners finite */
@@ -401,7 +412,7 @@ W2 __m256d w2_cost(const scan *s, int h, __m256d t, __m256d m, int nearest, int 
             _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
         v = e8_g64(inf, s->V, e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj)), in, 8);
     } else {
-        const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+        const __m256d one = _mm256_set1_pd(1.0);
         const __m256d ux = _mm256_mul_pd(_mm256_sub_pd(th2, W2H(c->thmin)), W2H(s->ihth));
         const __m256d uy = _mm256_mul_pd(_mm256_sub_pd(w2, W2H(c->wmin)), W2H(s->ihw));
         const __m256d fi = _mm256_min_pd(_mm256_round_pd(ux, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC),
@@ -410,13 +421,9 @@ W2 __m256d w2_cost(const scan *s, int h, __m256d t, __m256d m, int nearest, int 
                                          W2H(s->jlimd));
         const __m256d fx = _mm256_min_pd(_mm256_sub_pd(ux, fi), one);
         const __m256d fy = _mm256_min_pd(_mm256_sub_pd(uy, fj), one);
-        const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj));
-        const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
-        const __m256d r00 = e8_g64(zero, s->V, o, in, 8);
-        const __m256d r01 = e8_g64(zero, s->V + 1, o, in, 8);
-        const __m256d r10 = e8_g64(zero, s->V, o1, in, 8);
-        const __m256d r11 = e8_g64(zero, s->V + 1, o1, in, 8);
-        v = w2_blend(w2_blend(r00, r01, fy), w2_blend(r10, r11, fy), fx);
+        __m256d r[4];
+        w2_cell(s, h, fi, fj, in, r);
+        v = w2_blend(w2_blend(r[0], r[1], fy), w2_blend(r[2], r[3], fy), fx);
     }
     return _mm256_blendv_pd(inf, _mm256_add_pd(_mm256_mul_pd(W2H(c->dt), P), v), in);
 }
