@@ -1041,54 +1041,88 @@ START_TEST(runs_tight_saddles)
 END_TEST
 
 /* Two crossings at one control: on a binary grid, control 40's successor
- * lies exactly on a half-integer of both axes (positions 4.5 and 16.5),
- * and a few ulps off it the lookup reads any of the four nodes around.
- * One of them at a time holds the lowest V (P is flat), so where the
- * lookup reads a corner that the run search passes only in its short run
- * between the two crossings (the two orders' corners), control 40 is the
- * unique minimum and the kernel must keep it. */
+ * lies exactly on a half-integer of both axes, and a few ulps off it the
+ * lookup reads any of the four nodes around.  One of them at a time holds
+ * the lowest V (P is flat), so where the lookup reads a corner that the
+ * run search passes only in its short run between the two crossings (the
+ * two orders' corners), control 40 is the unique minimum and the kernel
+ * must keep it.  The corner lies at the grid's middle or next to one of
+ * its edges (a node of the other order's corner may then be in the grid
+ * where its mirror is not), the successors move either way along the
+ * controls (1/a1 of either sign), and the nodes' intervals come from the
+ * caller or, half the time, from the row kernel itself. */
 START_TEST(runs_corner_nodes)
 {
     enum { NTH = 9, NW = 33, NU = 81, U = 40 };
     static double V[NTH * NW], tau[NU], out[NU];
-    int trial, corners = 0, checked = 0, scalar = 0;
+    /* the corner's lower node (i0, j0): the middle, or next to an edge */
+    static const int32_t ci0[] = { 4, 0, 7, 4, 4, 0, 7, 0, 7 };
+    static const int32_t cj0[] = { 16, 16, 16, 0, 31, 0, 0, 31, 31 };
+    int trial, corners = 0, edge_corners = 0, checked = 0, scalar = 0, own = 0;
     /* the AVX-512 row kernel where this CPU has it; the scalar run search
      * (runs.c) everywhere */
     const int avx = lanes8() >= 0;
     if (!avx)
         fprintf(stderr, "kernel: no eight-lane kernel here: the corner test runs the scalar "
                         "run search alone\n");
-    for (trial = 0; trial < rounds(20000); trial++) {
+    for (trial = 0; trial < rounds(40000); trial++) {
         kern_grid K;
         kern_rows R;
         kern_node nd;
         memset(&R, 0, sizeof R);
         /* odd rounds: the run search's scratch, walks before their rests */
         R.rwork = (trial & 1) ? test_rwork : NULL;
-        /* P all but flat (V decides), its vertex at control 20 (alpha -5),
-         * away from control 40: the first cost, at the vertex, must not
-         * find the corner node by itself */
-        double w, a0, q0 = 0.0, q1 = 1e-39, best, work[3 * 8], bb, x, y;
-        int32_t lo = 0, hi = NU - 1, arg, u, ci, cj, b, low;
+        /* every third trial the middle, else an edge or a corner of the grid */
+        const int where = trial % 3 == 0 ? 0 : (int)urand(1, 9);
+        const int32_t i0 = ci0[where], j0 = cj0[where];
+        /* the successors' direction along the controls, and the side (of
+         * control 40, in controls) of the node of V 4 below */
+        const double sg = urand(0, 1) < 0.5 ? 1.0 : -1.0;
+        double w, a0, q0 = 0.0, q1, best, work[3 * 8], bb, x, y, av;
+        int32_t lo = NU, hi = -1, arg, u, ci, cj, b, low, side, uv;
         memset(&K, 0, sizeof K);
         K.interp = JDT_INTERP_NEAREST;
         set_box(&K, -8.0, 8.0, 0.5, -16.0, 16.0, 1.0);
         binary_runs_grid(&K, tau, NTH, NW, NU);
-        /* alpha(40) = 0: positions (th + w/2 + 8)/2 = 4.5, w + 16 = 16.5;
-         * moved by about the positions' ulps (2e-15 and 4e-15) or less,
-         * each axis its own way */
-        R.th = 0.75 + ldexp((double)(int)urand(-4, 5), -(int)urand(47, 54));
-        w = 0.5 + ldexp((double)(int)urand(-4, 5), -(int)urand(47, 54));
+        /* alpha(40) = 0: positions (th + w/2 + 8)/2 = i0 + 1/2, w + 16 =
+         * j0 + 1/2; moved by about the positions' ulps (up to 4e-15 and
+         * 7e-15) or less, each axis its own way */
+        w = (double)j0 - 15.5 + ldexp((double)(int)urand(-4, 5), -(int)urand(46, 54));
+        R.th = (double)(2 * i0) - 7.0 - 0.5 * ((double)j0 - 15.5) +
+               ldexp((double)(int)urand(-4, 5), -(int)urand(47, 54));
         a0 = ldexp((double)(int)urand(-4, 5), -(int)urand(45, 54));
-        R.inv_a1 = 1.0;
-        R.inv_A1 = 4.0;
+        R.inv_a1 = sg;
+        R.inv_A1 = 4.0 * sg;
         R.q2 = 1e-40;
+        /* the node of V 4 is read by controls 24 to 31 from control 40 on
+         * the side where they stay in the box (either, in the middle) */
+        side = urand(0, 1) < 0.5 ? 1 : -1;
+        if (j0 == 0)
+            side = (int)sg;
+        else if (j0 == NW - 2)
+            side = -(int)sg;
+        else if (i0 == 0)
+            side = (int)sg;
+        else if (i0 == NTH - 2)
+            side = -(int)sg;
+        /* P all but flat (V decides), its vertex 20 controls to the
+         * other side of control 40, or 38 to the same side (beyond the
+         * node of V 4), in the box or not: the first cost, at the vertex
+         * clamped into the box, must not find the corner node by itself */
+        uv = urand(0, 1) < 0.5 ? U - 20 * side : U + 38 * side;
+        av = (tau[uv] - 0.0) * R.inv_a1;
+        q1 = -2.0 * R.q2 * av;
         R.w = &w;
         R.a0 = &a0;
         R.q0 = &q0;
         R.q1 = &q1;
-        R.lo = &lo;
-        R.hi = &hi;
+        hold_inbox(&K, R.th, R.inv_a1, w, a0, &lo, &hi);
+        ck_assert_int_le(lo, U);
+        ck_assert_int_ge(hi, U);
+        /* half the trials: the row kernel's own intervals (dp.c's way) */
+        const int self = avx && (trial & 2);
+        R.lo = self ? NULL : &lo;
+        R.hi = self ? NULL : &hi;
         R.kind = NULL;
         R.n = 1;
         R.work = work;
@@ -1101,13 +1135,20 @@ START_TEST(runs_corner_nodes)
             cj = (int32_t)(y + 0.5);
         }
         /* one of the four nodes around the corner low, a node that
-         * controls 64 to 71 read halfway (a run search that misses the low
-         * node finds this one and drops the others), the rest high */
+         * controls 64 to 71 (or 9 to 16) read halfway (a run search that
+         * misses the low node finds this one and drops the others), the
+         * rest high */
         low = (int)urand(0, 4);
         for (u = 0; u < NTH * NW; u++)
             V[u] = 8.0;
-        V[(4 + low / 2) * NW + 16 + low % 2] = 0.0;
-        V[5 * NW + 20] = 4.0;
+        V[(i0 + low / 2) * NW + j0 + low % 2] = 0.0;
+        {
+            const double alpha = (tau[U + 28 * side] - a0) * R.inv_a1;
+            const double x4 = (R.th + w * K.dt + alpha * K.half_dt2 - K.thmin) * K.ihth;
+            const double y4 = (w + alpha * K.dt - K.wmin) * K.ihw;
+            ck_assert(x4 >= 0.0 && x4 <= NTH - 1 && y4 >= 0.0 && y4 <= NW - 1);
+            V[(int32_t)(x4 + 0.5) * NW + (int32_t)(y4 + 0.5)] = 4.0;
+        }
         nd.th = R.th;
         nd.w = w;
         nd.a0 = a0;
@@ -1121,10 +1162,13 @@ START_TEST(runs_corner_nodes)
             arg = -7;
             kern_rows_scan(&K, V, &R, &best, &arg, out);
             if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-                ck_abort_msg("trial %d: th %a w %a a0 %a, low node %d, control 40 reads (%d, "
-                             "%d): index %d cost %.17g, rule %d %.17g",
-                             trial, R.th, w, a0, low, ci, cj, arg, best, b, bb);
+                ck_abort_msg("trial %d: corner (%d, %d), 1/a1 %g, %s intervals, th %a w %a a0 "
+                             "%a, low node %d, control 40 reads (%d, %d): index %d cost %.17g, "
+                             "rule %d %.17g",
+                             trial, i0, j0, sg, self ? "own" : "given", R.th, w, a0, low, ci, cj,
+                             arg, best, b, bb);
             checked++;
+            own += self;
         }
         {
             kern_runs_row rr;
@@ -1135,20 +1179,27 @@ START_TEST(runs_corner_nodes)
             /* V's minimum, 0, bounds the first cut */
             ck_assert(kern_runs_node(&K, V, &rr, &nd, lo, hi, 0.0, &best, &arg));
             if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-                ck_abort_msg("trial %d, scalar run search: th %a w %a a0 %a, low node %d, "
-                             "control 40 reads (%d, %d): index %d cost %.17g, rule %d %.17g",
-                             trial, R.th, w, a0, low, ci, cj, arg, best, b, bb);
+                ck_abort_msg("trial %d, scalar run search: corner (%d, %d), 1/a1 %g, th %a w "
+                             "%a a0 %a, low node %d, control 40 reads (%d, %d): index %d cost "
+                             "%.17g, rule %d %.17g",
+                             trial, i0, j0, sg, R.th, w, a0, low, ci, cj, arg, best, b, bb);
             scalar++;
         }
         /* the lookup at the corner reads one axis's next node only */
-        corners += (ci == 5) != (cj == 17) && ci == 4 + low / 2 && cj == 16 + low % 2 &&
-                   b == U;
+        if ((ci == i0 + 1) != (cj == j0 + 1) && ci == i0 + low / 2 && cj == j0 + low % 2 &&
+            b == U) {
+            corners++;
+            edge_corners += where != 0;
+        }
     }
-    fprintf(stderr, "kernel: %d corner rows (%d through the eight-lane kernel), %d with the "
-                    "unique minimum at a corner node the run search meets only between two "
-                    "crossings\n",
-            scalar, checked, corners);
-    ck_assert_int_gt(corners, 0);
+    fprintf(stderr, "kernel: %d corner rows (%d through the eight-lane kernel, %d of them "
+                    "with its own intervals), %d with the unique minimum at a corner node the "
+                    "run search meets only between two crossings, %d of them at an edge\n",
+            scalar, checked, own, corners, edge_corners);
+    ck_assert_int_gt(corners - edge_corners, 0);
+    ck_assert_int_gt(edge_corners, 0);
+    if (avx)
+        ck_assert_int_gt(own, 0);
 }
 END_TEST
 
