@@ -1203,6 +1203,124 @@ START_TEST(runs_corner_nodes)
 }
 END_TEST
 
+/* The bilinear tight bound's least value over a run's controls, at the
+ * integer next to its quadratic's vertex on either side.  Along the
+ * controls the cost is (u - uv)^2 (scaled) plus V's blend, linear in each
+ * dtheta3 cell (V is the same along theta3), and the blend's slope falls
+ * at the crossing after control Z: the least cost is at Z, the nearer
+ * integer above the vertex of its run's quadratic (or, mirrored, at Z + 1,
+ * the nearer below), and the next run's first (last) control costs less
+ * than the other neighbour of that vertex.  A bound taken at the wrong
+ * neighbour ranks the next run first, and its exact cost then drops the
+ * run of the minimum. */
+START_TEST(runs_tight_vertex_neighbours)
+{
+    enum { NTH = 9, NW = 33, NU = 81 };
+    static double V[NTH * NW], CC[NTH * NW], tau[NU], out[NU];
+    int trial, checked = 0, scalar = 0, designed = 0, u;
+    const int avx = lanes8() >= 0;
+    for (trial = 0; trial < rounds(4000); trial++) {
+        kern_grid K;
+        kern_rows R;
+        kern_node nd;
+        memset(&R, 0, sizeof R);
+        R.rwork = (trial & 1) ? test_rwork : NULL;
+        memset(&K, 0, sizeof K);
+        K.interp = JDT_INTERP_BILINEAR;
+        set_box(&K, -8.0, 8.0, 0.5, -16.0, 16.0, 1.0);
+        binary_runs_grid(&K, tau, NTH, NW, NU);
+        /* the successors' direction; the mirror (minimum below or above the
+         * crossing); the crossing of dtheta3 node k between controls Z and
+         * Z + 1; V's level and scale (powers of two: exact sums) */
+        const double sg = urand(0, 1) < 0.5 ? 1.0 : -1.0;
+        const int flip = (int)urand(0, 2);
+        const int32_t Z = (int32_t)urand(16, 57), k = (int32_t)urand(10, 23);
+        const double G = (double)(int)urand(0, 100), lam = ldexp(1.0, (int)urand(-2, 3));
+        /* the blend's slopes per control before and after the crossing,
+         * and P's vertex, in controls */
+        const double sb = flip ? 8.25 : -5.375, sa = flip ? 5.375 : -8.25;
+        const int32_t uvc = flip ? Z + 4 : Z - 3;
+        const int32_t umin = flip ? Z + 1 : Z;
+        double w, a0 = 0.0, q0 = 0.0, q1, best, work[3 * 8], bb, av, vmin = INFINITY;
+        int32_t lo = NU, hi = -1, arg, b, i, j;
+        /* positions: dtheta3 w + 16 + sg (u - 40) / 8, k at control Z + 1/2 */
+        w = (double)k - 16.0 - sg * ((double)Z + 0.5 - 40.0) / 8.0;
+        R.th = 0.125 * (double)(int)urand(-16, 17);
+        R.inv_a1 = sg;
+        R.inv_A1 = 4.0 * sg;
+        /* dt P over controls: lam (u - uvc)^2 + const */
+        R.q2 = 32.0 * lam;
+        av = (tau[uvc] - a0) * R.inv_a1;
+        q1 = -2.0 * R.q2 * av;
+        for (i = 0; i < NTH; i++)
+            for (j = 0; j < NW; j++) {
+                const double side = sg * (double)(j - k);
+                V[i * NW + j] = side == 0.0 ? G : side < 0.0 ? G - 8.0 * sb * lam
+                                                             : G + 8.0 * sa * lam;
+                vmin = V[i * NW + j] < vmin ? V[i * NW + j] : vmin;
+            }
+        K.vlow = 1;
+        K.Vmin = vmin;
+        band_min(V, NTH, NW, 2, 2, CC);
+        for (u = 0; u < NTH * NW; u++)
+            if (u / NW == NTH - 1 || u % NW == NW - 1)
+                CC[u] = INFINITY;
+        K.C = CC;
+        R.w = &w;
+        R.a0 = &a0;
+        R.q0 = &q0;
+        R.q1 = &q1;
+        hold_inbox(&K, R.th, R.inv_a1, w, a0, &lo, &hi);
+        ck_assert_int_le(lo, Z - 8);
+        ck_assert_int_ge(hi, Z + 9);
+        R.lo = (trial & 2) ? NULL : &lo;
+        R.hi = (trial & 2) ? NULL : &hi;
+        R.kind = NULL;
+        R.n = 1;
+        R.work = work;
+        nd.th = R.th;
+        nd.w = w;
+        nd.a0 = a0;
+        nd.inv_a1 = R.inv_a1;
+        nd.q[0] = q0;
+        nd.q[1] = q1;
+        nd.q[2] = R.q2;
+        b = oracle(&K, V, &nd, lo, hi, &bb);
+        designed += b == umin;
+        if (avx) {
+            best = -7.0;
+            arg = -7;
+            kern_rows_scan(&K, V, &R, &best, &arg, out);
+            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d: 1/a1 %g, %s, Z %d, k %d, G %g, scale %g, %s intervals: "
+                             "index %d cost %.17g, rule %d %.17g",
+                             trial, sg, flip ? "mirrored" : "not mirrored", Z, k, G, lam,
+                             R.lo ? "given" : "own", arg, best, b, bb);
+            checked++;
+        }
+        {
+            kern_runs_row rr;
+            kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
+            ck_assert(rr.ok);
+            best = -7.0;
+            arg = -7;
+            ck_assert(kern_runs_node(&K, V, &rr, &nd, lo, hi, vmin, &best, &arg));
+            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d, scalar run search: 1/a1 %g, %s, Z %d, k %d, G %g, "
+                             "scale %g: index %d cost %.17g, rule %d %.17g",
+                             trial, sg, flip ? "mirrored" : "not mirrored", Z, k, G, lam, arg,
+                             best, b, bb);
+            scalar++;
+        }
+    }
+    fprintf(stderr, "kernel: %d rows of a blend that bends at a crossing (%d through the "
+                    "eight-lane kernel), %d with the minimum where designed\n",
+            scalar, checked, designed);
+    /* the design holds (the rule's own minimum) in every row */
+    ck_assert_int_eq(designed, scalar);
+}
+END_TEST
+
 /* The run search's first cut by the row minima (kern_grid.RM): rows of
  * nodes whose successors cross the top rows of the grid (or leave it),
  * with V's least values far away in the bottom rows, so that the rows'
@@ -1670,6 +1788,7 @@ int main(void)
     tcase_add_test(tc, runs_at_rounding_edges);
     tcase_add_test(tc, runs_tight_saddles);
     tcase_add_test(tc, runs_corner_nodes);
+    tcase_add_test(tc, runs_tight_vertex_neighbours);
     tcase_add_test(tc, runs_row_minima);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, row_minima_match_definition);
