@@ -1040,6 +1040,26 @@ START_TEST(runs_tight_saddles)
 }
 END_TEST
 
+/* The one node of R (R->n 1) by the eight-lane row kernel where the CPU
+ * has it (avx) and by the scalar run search (runs.c, its first cut bounded
+ * by vlow): their indices and costs in arg[0], best[0] and arg[1], best[1]
+ * (-7 where not run). */
+static void one_node_runs(const kern_grid *K, const double *V, const kern_rows *R, int32_t lo,
+                          int32_t hi, double vlow, int avx, int32_t arg[2], double best[2])
+{
+    static double out[256];
+    const kern_node nd = rows_node(R, 0);
+    kern_runs_row rr;
+    ck_assert_int_le(K->nu, 256);
+    best[0] = best[1] = -7.0;
+    arg[0] = arg[1] = -7;
+    if (avx)
+        kern_rows_scan(K, V, R, &best[0], &arg[0], out);
+    kern_runs_row_init(K, R->inv_a1, R->q2, &rr);
+    ck_assert(rr.ok);
+    ck_assert(kern_runs_node(K, V, &rr, &nd, lo, hi, vlow, &best[1], &arg[1]));
+}
+
 /* Two crossings at one control: on a binary grid, control 40's successor
  * lies exactly on a half-integer of both axes, and a few ulps off it the
  * lookup reads any of the four nodes around.  One of them at a time holds
@@ -1054,7 +1074,7 @@ END_TEST
 START_TEST(runs_corner_nodes)
 {
     enum { NTH = 9, NW = 33, NU = 81, U = 40 };
-    static double V[NTH * NW], tau[NU], out[NU];
+    static double V[NTH * NW], tau[NU];
     /* the corner's lower node (i0, j0): the middle, or next to an edge */
     static const int32_t ci0[] = { 4, 0, 7, 4, 4, 0, 7, 0, 7 };
     static const int32_t cj0[] = { 16, 16, 16, 0, 31, 0, 0, 31, 31 };
@@ -1078,8 +1098,8 @@ START_TEST(runs_corner_nodes)
         /* the successors' direction along the controls, and the side (of
          * control 40, in controls) of the node of V 4 below */
         const double sg = urand(0, 1) < 0.5 ? 1.0 : -1.0;
-        double w, a0, q0 = 0.0, q1, best, work[3 * 8], bb, x, y, av;
-        int32_t lo = NU, hi = -1, arg, u, ci, cj, b, low, side, uv;
+        double w, a0, q0 = 0.0, q1, best[2], work[3 * 8], bb, x, y, av;
+        int32_t lo = NU, hi = -1, arg[2], u, ci, cj, b, low, side, uv;
         memset(&K, 0, sizeof K);
         K.interp = JDT_INTERP_NEAREST;
         set_box(&K, -8.0, 8.0, 0.5, -16.0, 16.0, 1.0);
@@ -1149,42 +1169,21 @@ START_TEST(runs_corner_nodes)
             ck_assert(x4 >= 0.0 && x4 <= NTH - 1 && y4 >= 0.0 && y4 <= NW - 1);
             V[(int32_t)(x4 + 0.5) * NW + (int32_t)(y4 + 0.5)] = 4.0;
         }
-        nd.th = R.th;
-        nd.w = w;
-        nd.a0 = a0;
-        nd.inv_a1 = R.inv_a1;
-        nd.q[0] = q0;
-        nd.q[1] = q1;
-        nd.q[2] = R.q2;
+        nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
-        if (avx) {
-            best = -7.0;
-            arg = -7;
-            kern_rows_scan(&K, V, &R, &best, &arg, out);
-            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-                ck_abort_msg("trial %d: corner (%d, %d), 1/a1 %g, %s intervals, th %a w %a a0 "
-                             "%a, low node %d, control 40 reads (%d, %d): index %d cost %.17g, "
-                             "rule %d %.17g",
-                             trial, i0, j0, sg, self ? "own" : "given", R.th, w, a0, low, ci, cj,
-                             arg, best, b, bb);
-            checked++;
-            own += self;
-        }
-        {
-            kern_runs_row rr;
-            kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
-            ck_assert(rr.ok);
-            best = -7.0;
-            arg = -7;
-            /* V's minimum, 0, bounds the first cut */
-            ck_assert(kern_runs_node(&K, V, &rr, &nd, lo, hi, 0.0, &best, &arg));
-            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-                ck_abort_msg("trial %d, scalar run search: corner (%d, %d), 1/a1 %g, th %a w "
-                             "%a a0 %a, low node %d, control 40 reads (%d, %d): index %d cost "
+        /* V's minimum, 0, bounds the scalar search's first cut */
+        one_node_runs(&K, V, &R, lo, hi, 0.0, avx, arg, best);
+        for (u = avx ? 0 : 1; u < 2; u++)
+            if (!(arg[u] == b && memcmp(&best[u], &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d, %s: corner (%d, %d), 1/a1 %g, %s intervals, th %a w %a "
+                             "a0 %a, low node %d, control 40 reads (%d, %d): index %d cost "
                              "%.17g, rule %d %.17g",
-                             trial, i0, j0, sg, R.th, w, a0, low, ci, cj, arg, best, b, bb);
-            scalar++;
-        }
+                             trial, u ? "scalar run search" : "row kernel", i0, j0, sg,
+                             self ? "own" : "given", R.th, w, a0, low, ci, cj, arg[u], best[u], b,
+                             bb);
+        checked += avx;
+        own += self;
+        scalar++;
         /* the lookup at the corner reads one axis's next node only */
         if ((ci == i0 + 1) != (cj == j0 + 1) && ci == i0 + low / 2 && cj == j0 + low % 2 &&
             b == U) {
@@ -1216,7 +1215,7 @@ END_TEST
 START_TEST(runs_tight_vertex_neighbours)
 {
     enum { NTH = 9, NW = 33, NU = 81 };
-    static double V[NTH * NW], CC[NTH * NW], tau[NU], out[NU];
+    static double V[NTH * NW], CC[NTH * NW], tau[NU];
     int trial, checked = 0, scalar = 0, designed = 0, u;
     const int avx = lanes8() >= 0;
     for (trial = 0; trial < rounds(4000); trial++) {
@@ -1241,8 +1240,8 @@ START_TEST(runs_tight_vertex_neighbours)
         const double sb = flip ? 8.25 : -5.375, sa = flip ? 5.375 : -8.25;
         const int32_t uvc = flip ? Z + 4 : Z - 3;
         const int32_t umin = flip ? Z + 1 : Z;
-        double w, a0 = 0.0, q0 = 0.0, q1, best, work[3 * 8], bb, av, vmin = INFINITY;
-        int32_t lo = NU, hi = -1, arg, b, i, j;
+        double w, a0 = 0.0, q0 = 0.0, q1, best[2], work[3 * 8], bb, av, vmin = INFINITY;
+        int32_t lo = NU, hi = -1, arg[2], b, i, j;
         /* positions: dtheta3 w + 16 + sg (u - 40) / 8, k at control Z + 1/2 */
         w = (double)k - 16.0 - sg * ((double)Z + 0.5 - 40.0) / 8.0;
         R.th = 0.125 * (double)(int)urand(-16, 17);
@@ -1278,40 +1277,19 @@ START_TEST(runs_tight_vertex_neighbours)
         R.kind = NULL;
         R.n = 1;
         R.work = work;
-        nd.th = R.th;
-        nd.w = w;
-        nd.a0 = a0;
-        nd.inv_a1 = R.inv_a1;
-        nd.q[0] = q0;
-        nd.q[1] = q1;
-        nd.q[2] = R.q2;
+        nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
         designed += b == umin;
-        if (avx) {
-            best = -7.0;
-            arg = -7;
-            kern_rows_scan(&K, V, &R, &best, &arg, out);
-            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-                ck_abort_msg("trial %d: 1/a1 %g, %s, Z %d, k %d, G %g, scale %g, %s intervals: "
-                             "index %d cost %.17g, rule %d %.17g",
-                             trial, sg, flip ? "mirrored" : "not mirrored", Z, k, G, lam,
-                             R.lo ? "given" : "own", arg, best, b, bb);
-            checked++;
-        }
-        {
-            kern_runs_row rr;
-            kern_runs_row_init(&K, R.inv_a1, R.q2, &rr);
-            ck_assert(rr.ok);
-            best = -7.0;
-            arg = -7;
-            ck_assert(kern_runs_node(&K, V, &rr, &nd, lo, hi, vmin, &best, &arg));
-            if (!(arg == b && memcmp(&best, &bb, sizeof bb) == 0))
-                ck_abort_msg("trial %d, scalar run search: 1/a1 %g, %s, Z %d, k %d, G %g, "
-                             "scale %g: index %d cost %.17g, rule %d %.17g",
-                             trial, sg, flip ? "mirrored" : "not mirrored", Z, k, G, lam, arg,
-                             best, b, bb);
-            scalar++;
-        }
+        one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best);
+        for (u = avx ? 0 : 1; u < 2; u++)
+            if (!(arg[u] == b && memcmp(&best[u], &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d, %s: 1/a1 %g, %s, Z %d, k %d, G %g, scale %g, %s "
+                             "intervals: index %d cost %.17g, rule %d %.17g",
+                             trial, u ? "scalar run search" : "row kernel", sg,
+                             flip ? "mirrored" : "not mirrored", Z, k, G, lam,
+                             R.lo ? "given" : "own", arg[u], best[u], b, bb);
+        checked += avx;
+        scalar++;
     }
     fprintf(stderr, "kernel: %d rows of a blend that bends at a crossing (%d through the "
                     "eight-lane kernel), %d with the minimum where designed\n",
