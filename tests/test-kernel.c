@@ -1042,10 +1042,11 @@ END_TEST
 
 /* The one node of R (R->n 1) by the eight-lane row kernel where the CPU
  * has it (avx) and by the scalar run search (runs.c, its first cut bounded
- * by vlow): their indices and costs in arg[0], best[0] and arg[1], best[1]
- * (-7 where not run). */
-static void one_node_runs(const kern_grid *K, const double *V, const kern_rows *R, int32_t lo,
-                          int32_t hi, double vlow, int avx, int32_t arg[2], double best[2])
+ * by vlow) where it takes the row: their indices and costs in arg[0],
+ * best[0] and arg[1], best[1] (-7 where not run).  Returns whether the
+ * scalar search ran. */
+static int one_node_runs(const kern_grid *K, const double *V, const kern_rows *R, int32_t lo,
+                         int32_t hi, double vlow, int avx, int32_t arg[2], double best[2])
 {
     static double out[256];
     const kern_node nd = rows_node(R, 0);
@@ -1056,8 +1057,10 @@ static void one_node_runs(const kern_grid *K, const double *V, const kern_rows *
     if (avx)
         kern_rows_scan(K, V, R, &best[0], &arg[0], out);
     kern_runs_row_init(K, R->inv_a1, R->q2, &rr);
-    ck_assert(rr.ok);
+    if (!rr.ok)
+        return 0;
     ck_assert(kern_runs_node(K, V, &rr, &nd, lo, hi, vlow, &best[1], &arg[1]));
+    return 1;
 }
 
 /* Two crossings at one control: on a binary grid, control 40's successor
@@ -1172,7 +1175,7 @@ START_TEST(runs_corner_nodes)
         nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
         /* V's minimum, 0, bounds the scalar search's first cut */
-        one_node_runs(&K, V, &R, lo, hi, 0.0, avx, arg, best);
+        ck_assert(one_node_runs(&K, V, &R, lo, hi, 0.0, avx, arg, best));
         for (u = avx ? 0 : 1; u < 2; u++)
             if (!(arg[u] == b && memcmp(&best[u], &bb, sizeof bb) == 0))
                 ck_abort_msg("trial %d, %s: corner (%d, %d), 1/a1 %g, %s intervals, th %a w %a "
@@ -1280,7 +1283,7 @@ START_TEST(runs_tight_vertex_neighbours)
         nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
         designed += b == umin;
-        one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best);
+        ck_assert(one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best));
         for (u = avx ? 0 : 1; u < 2; u++)
             if (!(arg[u] == b && memcmp(&best[u], &bb, sizeof bb) == 0))
                 ck_abort_msg("trial %d, %s: 1/a1 %g, %s, Z %d, k %d, G %g, scale %g, %s "
@@ -1296,6 +1299,141 @@ START_TEST(runs_tight_vertex_neighbours)
             scalar, checked, designed);
     /* the design holds (the rule's own minimum) in every row */
     ck_assert_int_eq(designed, scalar);
+}
+END_TEST
+
+/* The band tables' second cut (bilinear) over the nodes a node's walk
+ * reads, the cells' far side included.  The successors climb (or fall)
+ * along one axis (theta3: a few rows, inside a box of four dtheta3 nodes;
+ * or dtheta3: 6 to 24 columns, inside four theta3 rows), bands are 3 to 8
+ * rows tall, and the one low node of V is the far corner of the last cell
+ * the in-box controls read on that axis, so that a band one row short of
+ * the rectangle, or a second window one column short, misses it and cuts
+ * the controls that read it.  P's vertex lies at the other end of the
+ * in-box controls. */
+START_TEST(runs_band_far_side)
+{
+    enum { NU = 81, MAXN = 25 * 64 };
+    static double V[MAXN], BB[2 * MAXN], CC[MAXN], tau[NU];
+    static const double ihws[] = { 2.0, 3.0, 6.0, 8.0 };
+    int trial, designed = 0, rows = 0, u, along[2] = { 0, 0 }, scalar = 0;
+    const int avx = lanes8() >= 0;
+    for (trial = 0; trial < rounds(8000); trial++) {
+        kern_grid K;
+        kern_rows R;
+        kern_node nd;
+        /* the axis the successors climb along: 0 theta3, 1 dtheta3 */
+        const int ax = trial & 1;
+        const double sg = urand(0, 1) < 0.5 ? 1.0 : -1.0, lam = ldexp(1.0, -(int)urand(1, 4));
+        const double ihw = ax ? ihws[(int)urand(0, 4)] : 1.0;
+        const int32_t nth = ax ? 4 : 25, nw = ax ? 64 : 4, nodes = nth * nw;
+        double *const B = BB, *const Bn = BB + nodes;
+        double w, a0 = 0.0, q0 = 0.0, q1, best[2], work[3 * 8], bb, av, ps = -1.0;
+        int32_t lo = NU, hi = -1, arg[2], b, us = -1, uvc, is = 0, js = 0, band;
+        memset(&R, 0, sizeof R);
+        R.rwork = (trial & 2) ? test_rwork : NULL;
+        memset(&K, 0, sizeof K);
+        K.interp = JDT_INTERP_BILINEAR;
+        /* theta3 rows 1/4 apart, positions 1/8 of a row a control; dtheta3
+         * columns 1/ihw apart, ihw / 8 of a column a control */
+        if (ax)
+            set_box(&K, -0.375, 0.375, 4.0, 0.0, (double)(nw - 1) / ihw, ihw);
+        else
+            set_box(&K, -3.0, 3.0, 4.0, 0.0, 3.0, 1.0);
+        binary_runs_grid(&K, tau, nth, nw, NU);
+        K.brows = KERN_BAND_ROWS(K.interp) + (int32_t)urand(0, 6);
+        if (ax) {
+            /* theta' near the middle row, dtheta3 anywhere */
+            w = (double)(int)urand(0, 8 * (nw - 1)) / (8.0 * ihw);
+            R.th = 0.0625 * (double)(int)urand(-4, 5) - 0.5 * w;
+        } else {
+            w = 0.5 + 0.125 * (double)(int)urand(0, 17);
+            R.th = (3.0 + 0.0625 * (double)(int)urand(0, 272)) / 4.0 - 3.0 - 0.5 * w;
+        }
+        R.inv_a1 = sg;
+        R.inv_A1 = 4.0 * sg;
+        hold_inbox(&K, R.th, R.inv_a1, w, a0, &lo, &hi);
+        if (lo > hi)
+            continue;
+        /* the in-box control that reads the farthest cell on the axis,
+         * with a weight on its far side; the low node there (the nearer
+         * side of the other axis) */
+        for (u = lo; u <= hi; u++) {
+            const double alpha = (tau[u] - a0) * R.inv_a1;
+            const double x = (R.th + w * K.dt + alpha * K.half_dt2 - K.thmin) * K.ihth;
+            const double y = (w + alpha * K.dt - K.wmin) * K.ihw;
+            int32_t i = (int32_t)x, j = (int32_t)y;
+            double pa;
+            i = i > nth - 2 ? nth - 2 : i;
+            j = j > nw - 2 ? nw - 2 : j;
+            pa = ax ? y : x;
+            if ((ax ? y - (double)j : x - (double)i) > 0.0 && pa > ps) {
+                ps = pa;
+                us = u;
+                is = ax ? (x - (double)i < 0.5 ? i : i + 1) : i + 1;
+                js = ax ? j + 1 : (y - (double)j < 0.5 ? j : j + 1);
+            }
+        }
+        if (us < 0 || us == (sg > 0 ? lo : hi))
+            continue;
+        for (u = 0; u < nodes; u++)
+            V[u] = 8.0;
+        V[is * nw + js] = -1000.0;
+        K.Vmin = -1000.0;
+        band_min(V, nth, nw, K.brows, KERN_BAND_COLS, B);
+        band_min(V, nth, nw, K.brows, KERN_BAND_NARROW, Bn);
+        band_min(V, nth, nw, 2, 2, CC);
+        for (u = 0; u < nodes; u++)
+            if (u / nw == nth - 1 || u % nw == nw - 1)
+                CC[u] = INFINITY;
+        /* dt P = lam (u - uvc)^2 + const, its vertex at the other end */
+        uvc = sg > 0 ? lo : hi;
+        R.q2 = 32.0 * lam;
+        av = (tau[uvc] - a0) * R.inv_a1;
+        q1 = -2.0 * R.q2 * av;
+        R.w = &w;
+        R.a0 = &a0;
+        R.q0 = &q0;
+        R.q1 = &q1;
+        R.kind = NULL;
+        R.n = 1;
+        R.work = work;
+        nd = rows_node(&R, 0);
+        b = oracle(&K, V, &nd, lo, hi, &bb);
+        designed += b == us || (b >= 0 && fabs(tau[b] - tau[us]) <= 0.5);
+        K.B = B;
+        K.Bn = Bn;
+        K.C = CC;
+        /* the scalar search with the band tables; the row kernel with the
+         * band bound alone (runs 0) and the run search over its survivors
+         * (runs 1), with the caller's intervals and its own (band 2, 3) */
+        for (band = 0; band < (avx ? 4 : 1); band++) {
+            int32_t k, sc;
+            K.runs = band & 1;
+            R.lo = band < 2 ? &lo : NULL;
+            R.hi = band < 2 ? &hi : NULL;
+            sc = one_node_runs(&K, V, &R, lo, hi, K.Vmin, avx, arg, best);
+            scalar += sc && band == 0;
+            for (k = avx ? 0 : 1; k < 1 + sc; k++)
+                if (!(arg[k] == b && memcmp(&best[k], &bb, sizeof bb) == 0))
+                    ck_abort_msg("trial %d, %s, along %s (%d x %d nodes), band rows %d, runs "
+                                 "%d: 1/a1 %g, theta3 %a w %a, low node (%d, %d) read by control "
+                                 "%d: index %d cost %.17g, rule %d %.17g",
+                                 trial, k ? "scalar run search" : "row kernel",
+                                 ax ? "dtheta3" : "theta3", nth, nw, K.brows, K.runs, sg, R.th, w,
+                                 is, js, us, arg[k], best[k], b, bb);
+        }
+        rows++;
+        along[ax]++;
+    }
+    fprintf(stderr, "kernel: %d rows whose low node is the far corner of their last cell "
+                    "(%d along theta3, %d along dtheta3; %d the scalar run search takes), %d "
+                    "with the minimum next to it\n",
+            rows, along[0], along[1], scalar, designed);
+    ck_assert_int_gt(scalar, rows / 2);
+    ck_assert_int_gt(along[0], rounds(8000) / 4);
+    ck_assert_int_gt(along[1], rounds(8000) / 4);
+    ck_assert_int_gt(designed, rows / 2);
 }
 END_TEST
 
@@ -1767,6 +1905,7 @@ int main(void)
     tcase_add_test(tc, runs_tight_saddles);
     tcase_add_test(tc, runs_corner_nodes);
     tcase_add_test(tc, runs_tight_vertex_neighbours);
+    tcase_add_test(tc, runs_band_far_side);
     tcase_add_test(tc, runs_row_minima);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, row_minima_match_definition);
