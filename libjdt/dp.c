@@ -45,7 +45,6 @@ void jdt_solve_options_init(jdt_solve_options *o)
     }
 }
 
-#define DP_BLOCK 4 /* block-min table: DP_BLOCK x DP_BLOCK nodes a cell */
 /* Rows a thread takes at a time in a stage, at most: runs of neighbouring
  * rows read neighbouring rows of V_{k+1} (the paper preset on two
  * threads: 6.15 s with 8, 5.94 s with 128, medians of four, A/B; the bytes
@@ -823,6 +822,84 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The context's axes, steps and stage length from p (jdt_solve's). */
+static void ctx_axes(dp_ctx *c, const jdt_problem *p)
+{
+    c->p = p;
+    c->ath = &p->grid.theta3;
+    c->aw = &p->grid.dtheta3;
+    c->au = &p->grid.tau3;
+    c->hth = axis_step(c->ath);
+    c->hw = axis_step(c->aw);
+    c->hu = axis_step(c->au);
+    c->nth = c->ath->n;
+    c->nw = c->aw->n;
+    c->nu = c->au->n;
+    c->dt = p->path.duration / (double)(p->grid.stages - 1);
+    c->half_dt2 = 0.5 * c->dt * c->dt;
+    c->idt = 1.0 / c->dt;
+    c->ihalf_dt2 = 1.0 / c->half_dt2;
+}
+
+/* The kernels' grid (c->kg) from the axes; tau: the controls, as
+ * node_cost takes them. */
+static void ctx_grid(dp_ctx *c, const double *tau)
+{
+    c->kg.tau = tau;
+    c->kg.thmin = c->ath->min;
+    c->kg.thmax = c->ath->max;
+    c->kg.wmin = c->aw->min;
+    c->kg.wmax = c->aw->max;
+    c->kg.ihth = 1.0 / c->hth;
+    c->kg.ihw = 1.0 / c->hw;
+    c->kg.dt = c->dt;
+    c->kg.half_dt2 = c->half_dt2;
+    c->kg.nth = c->nth;
+    c->kg.nw = c->nw;
+    c->kg.interp = c->p->interp;
+    c->kg.ihu = 1.0 / c->hu;
+    c->kg.idt = c->idt;
+    c->kg.ihalf_dt2 = c->ihalf_dt2;
+    c->kg.nu = c->nu;
+    c->kg.hu = c->hu;
+}
+
+int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, double vmin,
+                    const kern_node *nd, int reference, double *best, int32_t *arg)
+{
+    dp_ctx c;
+    double *tau, *cost;
+    int32_t u;
+    memset(&c, 0, sizeof c);
+    ctx_axes(&c, p);
+    tau = malloc((size_t)c.nu * sizeof *tau);
+    cost = malloc((size_t)c.nu * sizeof *cost);
+    if (!tau || !cost) {
+        free(tau);
+        free(cost);
+        return JDT_E_NOMEM;
+    }
+    for (u = 0; u < c.nu; u++)
+        tau[u] = c.au->min + (double)u * c.hu;
+    ctx_grid(&c, tau);
+    c.kg.isa = KERN_ISA_PORTABLE;
+    c.fast = 1;
+    c.bound = 1;
+    c.bmin = (double *)(uintptr_t)bmin; /* only read here */
+    c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
+    c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
+    c.vmin = vmin;
+    *best = INFINITY;
+    *arg = -1;
+    if (reference)
+        node_scan(&c, V, nd, 0, c.nu - 1, 0, best, arg);
+    else
+        node_fast(&c, V, nd, cost, best, arg);
+    free(tau);
+    free(cost);
+    return JDT_OK;
+}
+
 int jdt_solve(const jdt_problem *p, const char *path,
               const jdt_solve_options *opt, double *cost0, jdt_error *err)
 {
@@ -879,22 +956,9 @@ int jdt_solve(const jdt_problem *p, const char *path,
     (void)threads;
 
     memset(&c, 0, sizeof c);
-    c.p = p;
     task_ctx_init(&c.task, p);
-    c.ath = &p->grid.theta3;
-    c.aw = &p->grid.dtheta3;
-    c.au = &p->grid.tau3;
-    c.hth = axis_step(c.ath);
-    c.hw = axis_step(c.aw);
-    c.hu = axis_step(c.au);
-    c.nth = c.ath->n;
-    c.nw = c.aw->n;
-    c.nu = c.au->n;
+    ctx_axes(&c, p);
     N = p->grid.stages;
-    c.dt = p->path.duration / (double)(N - 1);
-    c.half_dt2 = 0.5 * c.dt * c.dt;
-    c.idt = 1.0 / c.dt;
-    c.ihalf_dt2 = 1.0 / c.half_dt2;
     c.tol = problem_terminal_tol(p);
     c.fast = o.method == JDT_SOLVE_FAST;
     c.kg.isa = kern_isa();
@@ -1079,23 +1143,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
             }
         }
         c.wnode = wnode;
-        c.kg.tau = tau;
-        c.kg.thmin = c.ath->min;
-        c.kg.thmax = c.ath->max;
-        c.kg.wmin = c.aw->min;
-        c.kg.wmax = c.aw->max;
-        c.kg.ihth = 1.0 / c.hth;
-        c.kg.ihw = 1.0 / c.hw;
-        c.kg.dt = c.dt;
-        c.kg.half_dt2 = c.half_dt2;
-        c.kg.nth = c.nth;
-        c.kg.nw = c.nw;
-        c.kg.interp = p->interp;
-        c.kg.ihu = 1.0 / c.hu;
-        c.kg.idt = c.idt;
-        c.kg.ihalf_dt2 = c.ihalf_dt2;
-        c.kg.nu = c.nu;
-        c.kg.hu = c.hu;
+        ctx_grid(&c, tau);
         {
             /* a band's rows: those the successors of about twelve dtheta3
              * columns of controls cross (theta' moves dt / 2 for each unit

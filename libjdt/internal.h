@@ -326,6 +326,18 @@ static inline int kern_row_ok(const kern_rows *R)
     return (R->inv_a1 - R->inv_a1 == 0.0) & (R->q2 > 0.0) & (R->q2 - R->q2 == 0.0);
 }
 
+/* dp.c's block-min table: DP_BLOCK x DP_BLOCK nodes a cell, ceil(nw /
+ * DP_BLOCK) cells a row (node_fast's bound, the portable path's). */
+#define DP_BLOCK 4
+/* dp.c's node_fast (reference 0) or the reference loop over every
+ * control (node_scan, reference 1) on one node nd of p's grid (its axes,
+ * controls, stages, duration and lookup), for test-kernel: V_{k+1}, its
+ * block minima bmin and its least value vmin (node_fast's); the minimum
+ * and its first control into *best and *arg.  Returns JDT_OK, or
+ * JDT_E_NOMEM. */
+int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, double vmin,
+                    const kern_node *nd, int reference, double *best, int32_t *arg);
+
 /* The least of v[0..n-1], +inf if none is less (a stage's minimum), by
  * K->isa's kernel. */
 double kern_min(const kern_grid *K, const double *v, int32_t n);

@@ -1437,6 +1437,93 @@ START_TEST(runs_band_far_side)
 }
 END_TEST
 
+/* dp.c's node_fast (the portable path's block-min bound, for the rows the
+ * scalar run search does not take, and JDT_KERNEL=blocks) against the
+ * reference loop over every control (node_scan), node by node, on V
+ * built to make the bound decide: P all but flat or gently curved, V
+ * high but for sparse low nodes and blocks of +inf (binary-exact values,
+ * so that ties are common), nodes whose successors leave the box, and
+ * half the nodes a few ulps off the binary grid.  The block minima from
+ * their definition. */
+START_TEST(node_fast_matches_reference)
+{
+    enum { NTH = 33, NW = 33, NU = 81 };
+    enum { NBTH = (NTH + DP_BLOCK - 1) / DP_BLOCK, NBW = (NW + DP_BLOCK - 1) / DP_BLOCK };
+    static double V[NTH * NW], bmin[NBTH * NBW];
+    int round, nodes = 0, finite = 0, moved = 0;
+    for (round = 0; round < rounds(1500); round++) {
+        jdt_problem p;
+        double vmin = INFINITY;
+        int32_t i, j, t;
+        ck_assert_int_eq(jdt_problem_preset(&p, "paper", NULL), JDT_OK);
+        p.interp = round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        /* dt 1/2, theta3 steps 1/2, dtheta3 steps 1, controls 1/4 */
+        p.path.duration = 1.0;
+        p.grid.stages = 3;
+        p.grid.theta3.min = -8.0;
+        p.grid.theta3.max = 8.0;
+        p.grid.theta3.n = NTH;
+        p.grid.dtheta3.min = -16.0;
+        p.grid.dtheta3.max = 16.0;
+        p.grid.dtheta3.n = NW;
+        p.grid.tau3.min = -10.0;
+        p.grid.tau3.max = 10.0;
+        p.grid.tau3.n = NU;
+        for (i = 0; i < NTH * NW; i++)
+            V[i] = urand(0, 1) < 0.06 ? (double)(int)urand(0, 3) : 8.0 + (double)(int)urand(0, 3);
+        if (round % 4 == 3) {
+            /* a block of rows all +inf */
+            const int32_t a = (int32_t)urand(0, NTH), b = a + (int32_t)urand(0, NTH - a);
+            for (i = a * NW; i < b * NW; i++)
+                V[i] = INFINITY;
+        }
+        for (i = 0; i < NBTH * NBW; i++)
+            bmin[i] = INFINITY;
+        for (i = 0; i < NTH; i++)
+            for (j = 0; j < NW; j++) {
+                double *m = &bmin[(i / DP_BLOCK) * NBW + j / DP_BLOCK];
+                *m = V[i * NW + j] < *m ? V[i * NW + j] : *m;
+                vmin = V[i * NW + j] < vmin ? V[i * NW + j] : vmin;
+            }
+        for (t = 0; t < 32; t++) {
+            kern_node nd;
+            double bf, br;
+            int32_t af, ar;
+            memset(&nd, 0, sizeof nd);
+            nd.th = 0.25 * (double)(int)urand(-36, 37);
+            nd.w = (double)(int)urand(-18, 19) * 0.5;
+            nd.a0 = -12.0 + 0.25 * (double)(int)urand(0, 97);
+            /* 1/a1 up to 4: successors over up to 40 nodes each way, so
+             * that some rectangles of blocks fall back on V's minimum */
+            nd.inv_a1 = (urand(0, 1) < 0.5 ? 1.0 : -1.0) * ldexp(1.0, (int)urand(0, 3));
+            nd.inv_A1 = 1.0 / (0.25 * nd.inv_a1);
+            nd.q[2] = urand(0, 1) < 0.3 ? 1e-40 : urand(0, 1) < 0.5 ? 1.0 / 64.0 : 1.0 / 16.0;
+            nd.q[1] = nd.q[2] * (double)(int)urand(-20, 21);
+            nd.q[0] = (double)(int)urand(0, 3);
+            if (t % 2) {
+                nd.th = ulps(nd.th);
+                nd.w = ulps(nd.w);
+                nd.a0 = ulps(nd.a0);
+                moved++;
+            }
+            ck_assert_int_eq(dp_node_fast_on(&p, V, bmin, vmin, &nd, 1, &br, &ar), JDT_OK);
+            ck_assert_int_eq(dp_node_fast_on(&p, V, bmin, vmin, &nd, 0, &bf, &af), JDT_OK);
+            if (!(af == ar && memcmp(&bf, &br, sizeof bf) == 0))
+                ck_abort_msg("round %d node %d (%s): th %a w %a a0 %a 1/a1 %g q %a %a %a: "
+                             "node_fast %d %.17g, reference %d %.17g",
+                             round, t, p.interp ? "bilinear" : "nearest", nd.th, nd.w, nd.a0,
+                             nd.inv_a1, nd.q[0], nd.q[1], nd.q[2], af, bf, ar, br);
+            nodes++;
+            finite += br < INFINITY;
+        }
+    }
+    fprintf(stderr, "kernel: node_fast on %d nodes (%d a few ulps off the grid), %d with a "
+                    "finite minimum\n",
+            nodes, moved, finite);
+    ck_assert_int_gt(finite, nodes / 4);
+}
+END_TEST
+
 /* The run search's first cut by the row minima (kern_grid.RM): rows of
  * nodes whose successors cross the top rows of the grid (or leave it),
  * with V's least values far away in the bottom rows, so that the rows'
@@ -1906,6 +1993,7 @@ int main(void)
     tcase_add_test(tc, runs_corner_nodes);
     tcase_add_test(tc, runs_tight_vertex_neighbours);
     tcase_add_test(tc, runs_band_far_side);
+    tcase_add_test(tc, node_fast_matches_reference);
     tcase_add_test(tc, runs_row_minima);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, row_minima_match_definition);
