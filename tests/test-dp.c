@@ -490,7 +490,11 @@ static void set_kernel(int kern, int interp)
     }
 }
 
-static void fast_vs_reference(int interp, int n)
+/* long: problems of 8 to 20 stages on grids of several block-min cells
+ * each way (node_fast's block bound, dp.c's DP_BLOCK 4, decides where the
+ * run search does not take the row: JDT_KERNEL=blocks, and the portable
+ * build's other rows), with terminal sets from none to the whole box */
+static void fast_vs_reference(int interp, int n, int longp)
 {
     int m, solved = 0, coarse = 0;
     for (m = 0; m < n; m++) {
@@ -527,7 +531,17 @@ static void fast_vs_reference(int interp, int n)
             p.grid.tau3.min = lo;
             p.grid.tau3.max = hi;
         }
-        if (m % 3 == 2) {
+        if (longp) {
+            const double r = urand(0, 1);
+            p.grid.stages = 8 + (int)urand(0, 13);
+            p.grid.theta3.n = 12 + (int)urand(0, 40);
+            p.grid.dtheta3.n = 8 + (int)urand(0, 24);
+            p.grid.tau3.n = 10 + (int)urand(0, 60);
+            p.terminal_tol = r < 0.3 ? 0.0
+                             : r < 0.6 ? 0.5 * (p.grid.dtheta3.max - p.grid.dtheta3.min) /
+                                             (p.grid.dtheta3.n - 1)
+                                       : p.grid.dtheta3.max;
+        } else if (m % 3 == 2) {
             /* a coarse box: each successor's node changes only every few
              * controls (the run search's case) */
             p.grid.theta3.n = 3 + (int)urand(0, 8);
@@ -571,17 +585,21 @@ static void fast_vs_reference(int interp, int n)
         unlink(pa);
         unlink(pb);
     }
-    fprintf(stderr, "fast vs reference (%s): %d problems, %d solvable, %d of them "
+    fprintf(stderr, "fast vs reference (%s%s): %d problems, %d solvable, %d of them "
                     "coarse\n",
-            interp ? "bilinear" : "nearest", n, solved, coarse);
+            interp ? "bilinear" : "nearest", longp ? ", long" : "", n, solved, coarse);
     ck_assert_int_gt(solved, n / 4);
-    ck_assert_int_gt(coarse, n / 20);
+    if (!longp)
+        ck_assert_int_gt(coarse, n / 20);
 }
 
-START_TEST(fast_equals_reference_nearest) { fast_vs_reference(0, 120); }
+START_TEST(fast_equals_reference_nearest) { fast_vs_reference(0, 120, 0); }
 END_TEST
 
-START_TEST(fast_equals_reference_bilinear) { fast_vs_reference(1, 120); }
+START_TEST(fast_equals_reference_bilinear) { fast_vs_reference(1, 120, 0); }
+END_TEST
+
+START_TEST(fast_equals_reference_long) { fast_vs_reference(_i, 20, 1); }
 END_TEST
 
 /* The paper's grid shape at a few stages: fast and reference agree. */
@@ -635,6 +653,7 @@ int main(void)
     tc = tcase_create("fast");
     tcase_add_test(tc, fast_equals_reference_nearest);
     tcase_add_test(tc, fast_equals_reference_bilinear);
+    tcase_add_loop_test(tc, fast_equals_reference_long, 0, 2);
     tcase_add_test(tc, fast_equals_reference_paper_rows);
     tcase_add_test(tc, scratch_mapping_same_bytes);
     suite_add_tcase(s, tc);
