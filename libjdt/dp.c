@@ -865,7 +865,8 @@ static void ctx_grid(dp_ctx *c, const double *tau)
 }
 
 int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, double vmin,
-                    const kern_node *nd, int reference, double *best, int32_t *arg)
+                    const unsigned char *feas, const kern_node *nd, int mode, double *best,
+                    int32_t *arg)
 {
     dp_ctx c;
     double *tau, *cost;
@@ -889,12 +890,22 @@ int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, d
     c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
     c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
     c.vmin = vmin;
+    c.tol = problem_terminal_tol(p);
+    c.term_feas = feas;
     *best = INFINITY;
     *arg = -1;
-    if (reference)
-        node_scan(&c, V, nd, 0, c.nu - 1, 0, best, arg);
-    else
+    if (mode == 0) {
         node_fast(&c, V, nd, cost, best, arg);
+    } else if (mode == 1) {
+        node_scan(&c, V, nd, 0, c.nu - 1, 0, best, arg);
+    } else {
+        /* into the last stage: dp_row's fast path (the terminal span), or
+         * every control */
+        int32_t lo = 0, hi = c.nu - 1;
+        if (mode == 2)
+            terminal_span(&c, nd, &lo, &hi);
+        node_scan(&c, V, nd, lo, hi, 1, best, arg);
+    }
     free(tau);
     free(cost);
     return JDT_OK;

@@ -329,14 +329,17 @@ static inline int kern_row_ok(const kern_rows *R)
 /* dp.c's block-min table: DP_BLOCK x DP_BLOCK nodes a cell, ceil(nw /
  * DP_BLOCK) cells a row (node_fast's bound, the portable path's). */
 #define DP_BLOCK 4
-/* dp.c's node_fast (reference 0) or the reference loop over every
- * control (node_scan, reference 1) on one node nd of p's grid (its axes,
- * controls, stages, duration and lookup), for test-kernel: V_{k+1}, its
- * block minima bmin and its least value vmin (node_fast's); the minimum
- * and its first control into *best and *arg.  Returns JDT_OK, or
- * JDT_E_NOMEM. */
+/* One node nd of p's grid (its axes, controls, stages, duration, lookup
+ * and terminal tolerance) as dp.c takes it, for test-kernel: mode 0
+ * node_fast, 1 the reference loop over every control (node_scan); into
+ * the last stage, 2 dp_row's fast path (node_scan over terminal_span's
+ * controls), 3 the reference loop.  V_{k+1}, its block minima bmin and
+ * least value vmin (modes 0 and 1), the stage N-1 feasibility of the
+ * theta3 nodes feas (modes 2 and 3); the minimum and its first control
+ * into *best and *arg.  Returns JDT_OK, or JDT_E_NOMEM. */
 int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, double vmin,
-                    const kern_node *nd, int reference, double *best, int32_t *arg);
+                    const unsigned char *feas, const kern_node *nd, int mode, double *best,
+                    int32_t *arg);
 
 /* The least of v[0..n-1], +inf if none is less (a stage's minimum), by
  * K->isa's kernel. */

@@ -1506,8 +1506,8 @@ START_TEST(node_fast_matches_reference)
                 nd.a0 = ulps(nd.a0);
                 moved++;
             }
-            ck_assert_int_eq(dp_node_fast_on(&p, V, bmin, vmin, &nd, 1, &br, &ar), JDT_OK);
-            ck_assert_int_eq(dp_node_fast_on(&p, V, bmin, vmin, &nd, 0, &bf, &af), JDT_OK);
+            ck_assert_int_eq(dp_node_fast_on(&p, V, bmin, vmin, NULL, &nd, 1, &br, &ar), JDT_OK);
+            ck_assert_int_eq(dp_node_fast_on(&p, V, bmin, vmin, NULL, &nd, 0, &bf, &af), JDT_OK);
             if (!(af == ar && memcmp(&bf, &br, sizeof bf) == 0))
                 ck_abort_msg("round %d node %d (%s): th %a w %a a0 %a 1/a1 %g q %a %a %a: "
                              "node_fast %d %.17g, reference %d %.17g",
@@ -1521,6 +1521,77 @@ START_TEST(node_fast_matches_reference)
                     "finite minimum\n",
             nodes, moved, finite);
     ck_assert_int_gt(finite, nodes / 4);
+}
+END_TEST
+
+/* dp_row's last-but-one stage: the controls between the first and the
+ * last whose successor's dtheta3 meets the terminal tolerance
+ * (terminal_span, two bisections), against the reference loop over every
+ * control, on a binary grid where successors land on +-tol exactly (the
+ * tolerance's ends belong to the span), both signs and several sizes of
+ * 1/a1, a few theta3 nodes infeasible at the last stage. */
+START_TEST(terminal_span_matches_reference)
+{
+    enum { NTH = 33, NW = 33, NU = 81 };
+    static unsigned char feas[NTH];
+    static const double tols[] = { 0.0, 0.5, 1.0, 2.75 };
+    int round, nodes = 0, finite = 0, edge = 0;
+    for (round = 0; round < rounds(800); round++) {
+        jdt_problem p;
+        int32_t i, t;
+        ck_assert_int_eq(jdt_problem_preset(&p, "paper", NULL), JDT_OK);
+        p.interp = round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        p.path.duration = 1.0;
+        p.grid.stages = 3;
+        p.grid.theta3.min = -8.0;
+        p.grid.theta3.max = 8.0;
+        p.grid.theta3.n = NTH;
+        p.grid.dtheta3.min = -16.0;
+        p.grid.dtheta3.max = 16.0;
+        p.grid.dtheta3.n = NW;
+        p.grid.tau3.min = -10.0;
+        p.grid.tau3.max = 10.0;
+        p.grid.tau3.n = NU;
+        /* 0: half a dtheta3 cell */
+        p.terminal_tol = tols[round % 4];
+        for (i = 0; i < NTH; i++)
+            feas[i] = urand(0, 1) < 0.9;
+        for (t = 0; t < 32; t++) {
+            kern_node nd;
+            double bf, br;
+            int32_t af, ar;
+            memset(&nd, 0, sizeof nd);
+            nd.th = 0.25 * (double)(int)urand(-32, 33);
+            nd.w = 0.5 * (double)(int)urand(-12, 13);
+            nd.a0 = -12.0 + 0.25 * (double)(int)urand(0, 97);
+            nd.inv_a1 = (urand(0, 1) < 0.5 ? 1.0 : -1.0) * ldexp(1.0, (int)urand(-1, 3));
+            nd.inv_A1 = 1.0 / (0.25 * nd.inv_a1);
+            nd.q[2] = urand(0, 1) < 0.5 ? 1.0 / 64.0 : 1.0;
+            nd.q[1] = nd.q[2] * (double)(int)urand(-20, 21);
+            nd.q[0] = (double)(int)urand(0, 3);
+            ck_assert_int_eq(dp_node_fast_on(&p, NULL, NULL, 0.0, feas, &nd, 3, &br, &ar), JDT_OK);
+            ck_assert_int_eq(dp_node_fast_on(&p, NULL, NULL, 0.0, feas, &nd, 2, &bf, &af), JDT_OK);
+            if (!(af == ar && memcmp(&bf, &br, sizeof bf) == 0))
+                ck_abort_msg("round %d node %d (%s, tol %g): th %a w %a a0 %a 1/a1 %g: terminal "
+                             "span %d %.17g, reference %d %.17g",
+                             round, t, p.interp ? "bilinear" : "nearest", p.terminal_tol, nd.th,
+                             nd.w, nd.a0, nd.inv_a1, af, bf, ar, br);
+            if (ar >= 0) {
+                /* the minimum's successor on the tolerance's edge */
+                const double alpha = (p.grid.tau3.min + (double)ar * 0.25 - nd.a0) * nd.inv_a1;
+                const double w2 = nd.w + alpha * 0.5;
+                const double tol = p.terminal_tol > 0.0 ? p.terminal_tol : 0.5;
+                edge += fabs(w2) == tol;
+                finite++;
+            }
+            nodes++;
+        }
+    }
+    fprintf(stderr, "kernel: terminal span on %d nodes, %d with a finite minimum, %d of them "
+                    "on the tolerance's edge\n",
+            nodes, finite, edge);
+    ck_assert_int_gt(finite, nodes / 4);
+    ck_assert_int_gt(edge, 0);
 }
 END_TEST
 
@@ -1994,6 +2065,7 @@ int main(void)
     tcase_add_test(tc, runs_tight_vertex_neighbours);
     tcase_add_test(tc, runs_band_far_side);
     tcase_add_test(tc, node_fast_matches_reference);
+    tcase_add_test(tc, terminal_span_matches_reference);
     tcase_add_test(tc, runs_row_minima);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, row_minima_match_definition);
