@@ -1595,6 +1595,97 @@ START_TEST(terminal_span_matches_reference)
 }
 END_TEST
 
+/* Successors exactly on the box's top edges (theta3 = max, dtheta3 =
+ * max, or both) at the control of P's vertex, whose cost every search
+ * takes: the bilinear lookup there reads the cell n - 2 with weight 1 on
+ * its far side and must not read past the grid.  V is allocated to its
+ * size, so that the sanitizer legs see a read past it; its top rows and
+ * columns hold the low values. */
+START_TEST(top_edge_reads_in_grid)
+{
+    enum { NTH = 9, NW = 33, NU = 81 };
+    static double CC[NTH * NW], tau[NU];
+    double *const V = malloc(NTH * NW * sizeof *V);
+    int trial, u, both = 0;
+    const int avx = lanes8() >= 0;
+    ck_assert_ptr_nonnull(V);
+    for (trial = 0; trial < rounds(2000); trial++) {
+        kern_grid K;
+        kern_rows R;
+        kern_node nd;
+        const double sg = urand(0, 1) < 0.5 ? 1.0 : -1.0;
+        const int32_t U = (int32_t)urand(20, 61), edge = (int32_t)urand(0, 3);
+        double w, a0 = 0.0, q0 = 0.0, q1, best[2], work[3 * 8], bb, alpha, vmin = INFINITY;
+        int32_t lo = NU, hi = -1, arg[2], b, k;
+        memset(&R, 0, sizeof R);
+        R.rwork = (trial & 1) ? test_rwork : NULL;
+        memset(&K, 0, sizeof K);
+        K.interp = trial % 4 < 3 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
+        set_box(&K, -8.0, 8.0, 0.5, -16.0, 16.0, 1.0);
+        binary_runs_grid(&K, tau, NTH, NW, NU);
+        /* control U's successor: dtheta3 w + alpha / 2, theta3 th + w / 2 +
+         * alpha / 8, exactly; on the top edge of dtheta3 (edge 0, 2), of
+         * theta3 (1, 2) */
+        alpha = (tau[U] - a0) * sg;
+        w = (edge != 1 ? 16.0 : 0.5 * (double)(int)urand(-20, 21)) - 0.5 * alpha;
+        R.th = (edge != 0 ? 8.0 : 0.5 * (double)(int)urand(-12, 13)) - 0.5 * w - 0.125 * alpha;
+        both += edge == 2;
+        R.inv_a1 = sg;
+        R.inv_A1 = 4.0 * sg;
+        R.q2 = urand(0, 1) < 0.5 ? 1.0 / 16.0 : 1.0;
+        q1 = -2.0 * R.q2 * alpha;
+        for (k = 0; k < NTH * NW; k++) {
+            const int top = k / NW >= NTH - 2 || k % NW >= NW - 2;
+            V[k] = top ? (double)(int)urand(0, 3) : 8.0 + (double)(int)urand(0, 3);
+            vmin = V[k] < vmin ? V[k] : vmin;
+        }
+        K.vlow = 1;
+        K.Vmin = vmin;
+        band_min(V, NTH, NW, 2, 2, CC);
+        for (u = 0; u < NTH * NW; u++)
+            if (u / NW == NTH - 1 || u % NW == NW - 1)
+                CC[u] = INFINITY;
+        K.C = K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
+        R.w = &w;
+        R.a0 = &a0;
+        R.q0 = &q0;
+        R.q1 = &q1;
+        hold_inbox(&K, R.th, R.inv_a1, w, a0, &lo, &hi);
+        ck_assert(lo <= U && U <= hi);
+        R.lo = (trial & 2) ? NULL : &lo;
+        R.hi = (trial & 2) ? NULL : &hi;
+        R.kind = NULL;
+        R.n = 1;
+        R.work = work;
+        nd = rows_node(&R, 0);
+        b = oracle(&K, V, &nd, lo, hi, &bb);
+        u = one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best);
+        for (k = avx ? 0 : 1; k < 1 + u; k++)
+            if (!(arg[k] == b && memcmp(&best[k], &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d, %s (%s): edge %d, control %d, 1/a1 %g: index %d cost "
+                             "%.17g, rule %d %.17g",
+                             trial, k ? "scalar run search" : "row kernel",
+                             K.interp ? "bilinear" : "nearest", edge, U, sg, arg[k], best[k], b,
+                             bb);
+        {
+            /* the node-by-node kernel (the CPU's eight-lane one, or the
+             * portable one) over every control of the interval, U's
+             * among them */
+            static double out[NU];
+            double bs;
+            const int32_t as = kern_scan(&K, V, &nd, lo, hi, out, &bs);
+            if (!(as == b && memcmp(&bs, &bb, sizeof bb) == 0))
+                ck_abort_msg("trial %d, node kernel (%s): edge %d, control %d, 1/a1 %g: index "
+                             "%d cost %.17g, rule %d %.17g",
+                             trial, K.interp ? "bilinear" : "nearest", edge, U, sg, as, bs, b,
+                             bb);
+        }
+    }
+    free(V);
+    ck_assert_int_gt(both, 0);
+}
+END_TEST
+
 /* The run search's first cut by the row minima (kern_grid.RM): rows of
  * nodes whose successors cross the top rows of the grid (or leave it),
  * with V's least values far away in the bottom rows, so that the rows'
@@ -2066,6 +2157,7 @@ int main(void)
     tcase_add_test(tc, runs_band_far_side);
     tcase_add_test(tc, node_fast_matches_reference);
     tcase_add_test(tc, terminal_span_matches_reference);
+    tcase_add_test(tc, top_edge_reads_in_grid);
     tcase_add_test(tc, runs_row_minima);
     tcase_add_test(tc, band_rows_match_definition);
     tcase_add_test(tc, row_minima_match_definition);
