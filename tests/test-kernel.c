@@ -1040,6 +1040,28 @@ START_TEST(runs_tight_saddles)
 }
 END_TEST
 
+/* R as one node (R->n 1) with its intervals given ([*lo, *hi]) or the
+ * row kernel's own (own set), and work its scratch. */
+static void single_node(kern_rows *R, int own, int32_t *lo, int32_t *hi, double *work)
+{
+    R->lo = own ? NULL : lo;
+    R->hi = own ? NULL : hi;
+    R->kind = NULL;
+    R->n = 1;
+    R->work = work;
+}
+
+/* The cell minima (kern_grid.C) by definition: dp.c leaves the last row
+ * and column unwritten, +inf here, so that a read of them is caught. */
+static void cell_minima(const double *V, int32_t nth, int32_t nw, double *C)
+{
+    int32_t u;
+    band_min(V, nth, nw, 2, 2, C);
+    for (u = 0; u < nth * nw; u++)
+        if (u / nw == nth - 1 || u % nw == nw - 1)
+            C[u] = INFINITY;
+}
+
 /* The one node of R (R->n 1) by the eight-lane row kernel where the CPU
  * has it (avx) and by the scalar run search (runs.c, its first cut bounded
  * by vlow) where it takes the row: their indices and costs in arg[0],
@@ -1263,10 +1285,7 @@ START_TEST(runs_tight_vertex_neighbours)
             }
         K.vlow = 1;
         K.Vmin = vmin;
-        band_min(V, NTH, NW, 2, 2, CC);
-        for (u = 0; u < NTH * NW; u++)
-            if (u / NW == NTH - 1 || u % NW == NW - 1)
-                CC[u] = INFINITY;
+        cell_minima(V, NTH, NW, CC);
         K.C = CC;
         R.w = &w;
         R.a0 = &a0;
@@ -1275,11 +1294,7 @@ START_TEST(runs_tight_vertex_neighbours)
         hold_inbox(&K, R.th, R.inv_a1, w, a0, &lo, &hi);
         ck_assert_int_le(lo, Z - 8);
         ck_assert_int_ge(hi, Z + 9);
-        R.lo = (trial & 2) ? NULL : &lo;
-        R.hi = (trial & 2) ? NULL : &hi;
-        R.kind = NULL;
-        R.n = 1;
-        R.work = work;
+        single_node(&R, trial & 2, &lo, &hi, work);
         nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
         designed += b == umin;
@@ -1382,10 +1397,7 @@ START_TEST(runs_band_far_side)
         K.Vmin = -1000.0;
         band_min(V, nth, nw, K.brows, KERN_BAND_COLS, B);
         band_min(V, nth, nw, K.brows, KERN_BAND_NARROW, Bn);
-        band_min(V, nth, nw, 2, 2, CC);
-        for (u = 0; u < nodes; u++)
-            if (u / nw == nth - 1 || u % nw == nw - 1)
-                CC[u] = INFINITY;
+        cell_minima(V, nth, nw, CC);
         /* dt P = lam (u - uvc)^2 + const, its vertex at the other end */
         uvc = sg > 0 ? lo : hi;
         R.q2 = 32.0 * lam;
@@ -1437,6 +1449,26 @@ START_TEST(runs_band_far_side)
 }
 END_TEST
 
+/* A problem on the binary grid of dp.c's tests (dp_node_fast_on): dt
+ * 1/2, theta3 in [-8, 8] (nth nodes), dtheta3 in [-16, 16] (nw), tau3 in
+ * [-10, 10] (nu), the paper's robot and path otherwise. */
+static void binary_problem(jdt_problem *p, int interp, int32_t nth, int32_t nw, int32_t nu)
+{
+    ck_assert_int_eq(jdt_problem_preset(p, "paper", NULL), JDT_OK);
+    p->interp = interp;
+    p->path.duration = 1.0;
+    p->grid.stages = 3;
+    p->grid.theta3.min = -8.0;
+    p->grid.theta3.max = 8.0;
+    p->grid.theta3.n = nth;
+    p->grid.dtheta3.min = -16.0;
+    p->grid.dtheta3.max = 16.0;
+    p->grid.dtheta3.n = nw;
+    p->grid.tau3.min = -10.0;
+    p->grid.tau3.max = 10.0;
+    p->grid.tau3.n = nu;
+}
+
 /* dp.c's node_fast (the portable path's block-min bound, for the rows the
  * scalar run search does not take, and JDT_KERNEL=blocks) against the
  * reference loop over every control (node_scan), node by node, on V
@@ -1455,20 +1487,7 @@ START_TEST(node_fast_matches_reference)
         jdt_problem p;
         double vmin = INFINITY;
         int32_t i, j, t;
-        ck_assert_int_eq(jdt_problem_preset(&p, "paper", NULL), JDT_OK);
-        p.interp = round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
-        /* dt 1/2, theta3 steps 1/2, dtheta3 steps 1, controls 1/4 */
-        p.path.duration = 1.0;
-        p.grid.stages = 3;
-        p.grid.theta3.min = -8.0;
-        p.grid.theta3.max = 8.0;
-        p.grid.theta3.n = NTH;
-        p.grid.dtheta3.min = -16.0;
-        p.grid.dtheta3.max = 16.0;
-        p.grid.dtheta3.n = NW;
-        p.grid.tau3.min = -10.0;
-        p.grid.tau3.max = 10.0;
-        p.grid.tau3.n = NU;
+        binary_problem(&p, round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST, NTH, NW, NU);
         for (i = 0; i < NTH * NW; i++)
             V[i] = urand(0, 1) < 0.06 ? (double)(int)urand(0, 3) : 8.0 + (double)(int)urand(0, 3);
         if (round % 4 == 3) {
@@ -1539,19 +1558,7 @@ START_TEST(terminal_span_matches_reference)
     for (round = 0; round < rounds(800); round++) {
         jdt_problem p;
         int32_t i, t;
-        ck_assert_int_eq(jdt_problem_preset(&p, "paper", NULL), JDT_OK);
-        p.interp = round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST;
-        p.path.duration = 1.0;
-        p.grid.stages = 3;
-        p.grid.theta3.min = -8.0;
-        p.grid.theta3.max = 8.0;
-        p.grid.theta3.n = NTH;
-        p.grid.dtheta3.min = -16.0;
-        p.grid.dtheta3.max = 16.0;
-        p.grid.dtheta3.n = NW;
-        p.grid.tau3.min = -10.0;
-        p.grid.tau3.max = 10.0;
-        p.grid.tau3.n = NU;
+        binary_problem(&p, round % 2 ? JDT_INTERP_BILINEAR : JDT_INTERP_NEAREST, NTH, NW, NU);
         /* 0: half a dtheta3 cell */
         p.terminal_tol = tols[round % 4];
         for (i = 0; i < NTH; i++)
@@ -1641,10 +1648,7 @@ START_TEST(top_edge_reads_in_grid)
         }
         K.vlow = 1;
         K.Vmin = vmin;
-        band_min(V, NTH, NW, 2, 2, CC);
-        for (u = 0; u < NTH * NW; u++)
-            if (u / NW == NTH - 1 || u % NW == NW - 1)
-                CC[u] = INFINITY;
+        cell_minima(V, NTH, NW, CC);
         K.C = K.interp == JDT_INTERP_BILINEAR ? CC : NULL;
         R.w = &w;
         R.a0 = &a0;
@@ -1652,11 +1656,7 @@ START_TEST(top_edge_reads_in_grid)
         R.q1 = &q1;
         hold_inbox(&K, R.th, R.inv_a1, w, a0, &lo, &hi);
         ck_assert(lo <= U && U <= hi);
-        R.lo = (trial & 2) ? NULL : &lo;
-        R.hi = (trial & 2) ? NULL : &hi;
-        R.kind = NULL;
-        R.n = 1;
-        R.work = work;
+        single_node(&R, trial & 2, &lo, &hi, work);
         nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
         u = one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best);
