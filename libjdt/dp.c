@@ -822,7 +822,8 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The context's axes, steps and stage length from p (jdt_solve's). */
+/* The context's axes, steps, stage length and terminal tolerance from p
+ * (jdt_solve's). */
 static void ctx_axes(dp_ctx *c, const jdt_problem *p)
 {
     c->p = p;
@@ -839,12 +840,16 @@ static void ctx_axes(dp_ctx *c, const jdt_problem *p)
     c->half_dt2 = 0.5 * c->dt * c->dt;
     c->idt = 1.0 / c->dt;
     c->ihalf_dt2 = 1.0 / c->half_dt2;
+    c->tol = problem_terminal_tol(p);
 }
 
-/* The kernels' grid (c->kg) from the axes; tau: the controls, as
- * node_cost takes them. */
-static void ctx_grid(dp_ctx *c, const double *tau)
+/* The kernels' grid (c->kg) from the axes, with tau (nu doubles) filled
+ * with the controls as node_cost takes them. */
+static void ctx_grid(dp_ctx *c, double *tau)
 {
+    int32_t u;
+    for (u = 0; u < c->nu; u++)
+        tau[u] = c->au->min + (double)u * c->hu;
     c->kg.tau = tau;
     c->kg.thmin = c->ath->min;
     c->kg.thmax = c->ath->max;
@@ -870,7 +875,6 @@ int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, d
 {
     dp_ctx c;
     double *tau, *cost;
-    int32_t u;
     memset(&c, 0, sizeof c);
     ctx_axes(&c, p);
     tau = malloc((size_t)c.nu * sizeof *tau);
@@ -880,8 +884,6 @@ int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, d
         free(cost);
         return JDT_E_NOMEM;
     }
-    for (u = 0; u < c.nu; u++)
-        tau[u] = c.au->min + (double)u * c.hu;
     ctx_grid(&c, tau);
     c.kg.isa = KERN_ISA_PORTABLE;
     c.fast = 1;
@@ -890,7 +892,6 @@ int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, d
     c.nbth = (c.nth + DP_BLOCK - 1) / DP_BLOCK;
     c.nbw = (c.nw + DP_BLOCK - 1) / DP_BLOCK;
     c.vmin = vmin;
-    c.tol = problem_terminal_tol(p);
     c.term_feas = feas;
     *best = INFINITY;
     *arg = -1;
@@ -970,7 +971,6 @@ int jdt_solve(const jdt_problem *p, const char *path,
     task_ctx_init(&c.task, p);
     ctx_axes(&c, p);
     N = p->grid.stages;
-    c.tol = problem_terminal_tol(p);
     c.fast = o.method == JDT_SOLVE_FAST;
     c.kg.isa = kern_isa();
     {
@@ -1115,10 +1115,8 @@ int jdt_solve(const jdt_problem *p, const char *path,
     }
     c.term_feas = feas;
     {
-        int32_t u, j;
+        int32_t j;
         int t;
-        for (u = 0; u < c.nu; u++)
-            tau[u] = c.au->min + (double)u * c.hu; /* as node_cost */
         for (j = 0; j < c.nw; j++)
             wnode[j] = axis_node(c.aw, c.hw, j);
         for (; j < c.nwp; j++)

@@ -1613,7 +1613,7 @@ START_TEST(top_edge_reads_in_grid)
     enum { NTH = 9, NW = 33, NU = 81 };
     static double CC[NTH * NW], tau[NU];
     double *const V = malloc(NTH * NW * sizeof *V);
-    int trial, u, both = 0;
+    int trial, both = 0;
     const int avx = lanes8() >= 0;
     ck_assert_ptr_nonnull(V);
     for (trial = 0; trial < rounds(2000); trial++) {
@@ -1623,7 +1623,7 @@ START_TEST(top_edge_reads_in_grid)
         const double sg = urand(0, 1) < 0.5 ? 1.0 : -1.0;
         const int32_t U = (int32_t)urand(20, 61), edge = (int32_t)urand(0, 3);
         double w, a0 = 0.0, q0 = 0.0, q1, best[2], work[3 * 8], bb, alpha, vmin = INFINITY;
-        int32_t lo = NU, hi = -1, arg[2], b, k;
+        int32_t lo = NU, hi = -1, arg[2], b, k, sc;
         memset(&R, 0, sizeof R);
         R.rwork = (trial & 1) ? test_rwork : NULL;
         memset(&K, 0, sizeof K);
@@ -1659,8 +1659,8 @@ START_TEST(top_edge_reads_in_grid)
         single_node(&R, trial & 2, &lo, &hi, work);
         nd = rows_node(&R, 0);
         b = oracle(&K, V, &nd, lo, hi, &bb);
-        u = one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best);
-        for (k = avx ? 0 : 1; k < 1 + u; k++)
+        sc = one_node_runs(&K, V, &R, lo, hi, vmin, avx, arg, best);
+        for (k = avx ? 0 : 1; k < 1 + sc; k++)
             if (!(arg[k] == b && memcmp(&best[k], &bb, sizeof bb) == 0))
                 ck_abort_msg("trial %d, %s (%s): edge %d, control %d, 1/a1 %g: index %d cost "
                              "%.17g, rule %d %.17g",
