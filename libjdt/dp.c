@@ -983,6 +983,13 @@ int jdt_solve(const jdt_problem *p, const char *path,
          * where the CPU has AVX-512 too (tests and the benchmark) */
         if (e && strcmp(e, "avx2") == 0 && kern_isa_runs(KERN_ISA_AVX2))
             c.kg.isa = KERN_ISA_AVX2;
+        /* JDT_KERNEL=avx512 (the gathers by VGATHER) or avx512sg (by
+         * loads, kernel_avx512sg.c): either build where the CPU has
+         * AVX-512, whichever kern_isa() takes */
+        if (e && strcmp(e, "avx512") == 0 && kern_isa_runs(KERN_ISA_AVX512))
+            c.kg.isa = KERN_ISA_AVX512;
+        if (e && strcmp(e, "avx512sg") == 0 && kern_isa_runs(KERN_ISA_AVX512SG))
+            c.kg.isa = KERN_ISA_AVX512SG;
     }
     c.bound = c.fast && !kern_isa_lanes8(c.kg.isa);
     /* With AVX-512 the default is kern_rows_scan (a lane a node) with its

@@ -371,11 +371,14 @@ void kern_window(const double *V, int32_t nw, int32_t win, int32_t i,
 #define KERN_ISA_AVX512 1
 /* kernel_avx512.c's kernels on AVX2 and FMA (kernel_avx2.c) */
 #define KERN_ISA_AVX2 2
+/* kernel_avx512.c's kernels with each gather as eight loads
+ * (kernel_avx512sg.c): the AVX-512 default on AMD CPUs */
+#define KERN_ISA_AVX512SG 3
 /* an ISA of the eight-lane kernels (kern_rows a lane a node, kern_scan
  * eight controls a vector) */
 static inline int kern_isa_lanes8(int isa)
 {
-    return isa == KERN_ISA_AVX512 || isa == KERN_ISA_AVX2;
+    return isa == KERN_ISA_AVX512 || isa == KERN_ISA_AVX2 || isa == KERN_ISA_AVX512SG;
 }
 /* The best kernel the running CPU supports (JDT_KERNEL=portable in the
  * environment is not consulted here; dp.c decides). */
@@ -396,6 +399,15 @@ void kern_scan_batch_avx512(const kern_grid *K, const double *V,
                             int32_t *arg, double *work, uint32_t *mask);
 void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *R,
                       double *best, int32_t *arg);
+/* the same four with each gather as eight loads, with the same results */
+double kern_min_avx512sg(const double *v, int32_t n);
+int32_t kern_scan_avx512sg(const kern_grid *K, const double *V, const kern_node *nd,
+                           int32_t lo, int32_t hi, double *best);
+void kern_scan_batch_avx512sg(const kern_grid *K, const double *V, const kern_node *nd,
+                              const int32_t *lo, const int32_t *hi, int32_t n, double *best,
+                              int32_t *arg, double *work, uint32_t *mask);
+void kern_rows_avx512sg(const kern_grid *K, const double *V, const kern_rows *R,
+                        double *best, int32_t *arg);
 #endif
 #if defined(JDT_HAVE_AVX2_KERNEL)
 /* the same four on AVX2 and FMA, with the same results */

@@ -217,6 +217,8 @@ double kern_min(const kern_grid *K, const double *restrict v, int32_t n)
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512)
         return kern_min_avx512(v, n);
+    if (K->isa == KERN_ISA_AVX512SG)
+        return kern_min_avx512sg(v, n);
 #endif
 #if defined(JDT_HAVE_AVX2_KERNEL)
     if (K->isa == KERN_ISA_AVX2)
@@ -309,6 +311,7 @@ int kern_isa_runs(int isa)
         return 1;
 #if defined(JDT_HAVE_AVX512_KERNEL)
     case KERN_ISA_AVX512:
+    case KERN_ISA_AVX512SG:
         __builtin_cpu_init();
         return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
                __builtin_cpu_supports("avx2");
@@ -323,10 +326,20 @@ int kern_isa_runs(int isa)
     }
 }
 
+/* On AVX-512 the gathers as loads on AMD CPUs (kernel_avx512sg.c; on
+ * one Zen 4, a fifth of the paper's theta3 nodes on one thread, the
+ * minima of five runs each, A/B: nearest 4.92 s to 4.50 s, bilinear
+ * 11.85 s to 9.71 s), the instruction elsewhere (session 10's machine's
+ * figures, not measured with the loads). */
 int kern_isa(void)
 {
-    if (kern_isa_runs(KERN_ISA_AVX512))
+    if (kern_isa_runs(KERN_ISA_AVX512)) {
+#if defined(JDT_HAVE_AVX512_KERNEL)
+        if (__builtin_cpu_is("amd"))
+            return KERN_ISA_AVX512SG;
+#endif
         return KERN_ISA_AVX512;
+    }
     if (kern_isa_runs(KERN_ISA_AVX2))
         return KERN_ISA_AVX2;
     return KERN_ISA_PORTABLE;
@@ -339,6 +352,8 @@ int32_t kern_scan(const kern_grid *K, const double *V, const kern_node *nd,
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512)
         return kern_scan_avx512(K, V, nd, lo, hi, best);
+    if (K->isa == KERN_ISA_AVX512SG)
+        return kern_scan_avx512sg(K, V, nd, lo, hi, best);
 #endif
 #if defined(JDT_HAVE_AVX2_KERNEL)
     if (K->isa == KERN_ISA_AVX2)
@@ -358,6 +373,10 @@ void kern_scan_batch(const kern_grid *K, const double *V, const kern_node *nd,
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512) {
         kern_scan_batch_avx512(K, V, nd, lo, hi, n, best, arg, work, mask);
+        return;
+    }
+    if (K->isa == KERN_ISA_AVX512SG) {
+        kern_scan_batch_avx512sg(K, V, nd, lo, hi, n, best, arg, work, mask);
         return;
     }
 #endif
@@ -381,6 +400,10 @@ void kern_rows_scan(const kern_grid *K, const double *V, const kern_rows *R,
 #if defined(JDT_HAVE_AVX512_KERNEL)
     if (K->isa == KERN_ISA_AVX512) {
         kern_rows_avx512(K, V, R, best, arg);
+        return;
+    }
+    if (K->isa == KERN_ISA_AVX512SG) {
+        kern_rows_avx512sg(K, V, R, best, arg);
         return;
     }
 #endif

@@ -34,6 +34,37 @@
 #define TGT __attribute__((target("avx512f,avx512dq,avx2")))
 #endif
 
+/* kernel_avx512sg.c includes this file with JDT_KERNEL_SCALAR_GATHER:
+ * each gather as eight loads.  On AMD's Zen 4 VGATHER holds up what
+ * follows it (one machine: some 40% of a nearest solve's samples fell
+ * on the two instructions after the walk's and the first cost's
+ * gathers); the loads give the same bits.  As avx512_on_avx2.h's
+ * gathers, masked-off lanes read base[0] (every base the kernel passes
+ * is a table's start, or one past it in a table of two or more) and
+ * keep src; the scale is 8 at every call. */
+#if defined(JDT_KERNEL_SCALAR_GATHER) && !defined(JDT_KERNEL_ON_AVX2)
+TGT static inline __attribute__((always_inline)) __m512d sg_gather(__m512d src, __mmask8 m,
+                                                                  __m512i idx, const double *b)
+{
+    const __m512i z = _mm512_maskz_mov_epi64(m, idx);
+    const __m128i i0 = _mm512_castsi512_si128(z), i1 = _mm512_extracti64x2_epi64(z, 1),
+                  i2 = _mm512_extracti64x2_epi64(z, 2), i3 = _mm512_extracti64x2_epi64(z, 3);
+    const __m128d a0 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i0)), b + _mm_extract_epi64(i0, 1));
+    const __m128d a1 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i1)), b + _mm_extract_epi64(i1, 1));
+    const __m128d a2 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i2)), b + _mm_extract_epi64(i2, 1));
+    const __m128d a3 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i3)), b + _mm_extract_epi64(i3, 1));
+    const __m256d l = _mm256_insertf128_pd(_mm256_castpd128_pd256(a0), a1, 1);
+    const __m256d h = _mm256_insertf128_pd(_mm256_castpd128_pd256(a2), a3, 1);
+    return _mm512_mask_mov_pd(src, m, _mm512_insertf64x4(_mm512_castpd256_pd512(l), h, 1));
+}
+/* the scale checked at compile time: a negative array size where it is not 8 */
+#define SG_SCALE8(sc) (0 * sizeof(char[(sc) == 8 ? 1 : -1]))
+#define _mm512_mask_i64gather_pd(src, m, idx, base, sc)                       \
+    sg_gather((src), (m), (idx), (base) + SG_SCALE8(sc))
+#define _mm512_mask_i32gather_pd(src, m, idx, base, sc)                       \
+    sg_gather((src), (m), _mm512_cvtepi32_epi64(idx), (base) + SG_SCALE8(sc))
+#endif
+
 /* -Dkernel_profile=true (JDT_KERN_PROFILE; tools/bench --split): the
  * phases of kern_rows_avx512 timed by the time-stamp counter, and what
  * its bounds leave, summed over the threads and printed to stderr at

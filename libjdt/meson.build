@@ -9,6 +9,7 @@ jdt_sources = files(
   'kernel.c',
   'kernel_avx512.c',
   'kernel_avx2.c',
+  'kernel_avx512sg.c',
   'runs.c',
   'crc32c.c',
   'policy.c',

@@ -38,6 +38,13 @@ test('test-emulation', emul_exe, suite: 'kernel', env: test_env, timeout: 300)
 # elsewhere: the plain run takes the CPU's best)
 test('test-kernel-avx2', kernel_exe, suite: 'kernel', env: test_env + ['JDT_KERNEL=avx2'],
   timeout: 600)
+# the AVX-512 build that the CPU's vendor does not take: the gathers by
+# VGATHER (JDT_KERNEL=avx512) or as loads (avx512sg); each skips where it
+# is the plain run's or the CPU has no AVX-512
+test('test-kernel-avx512', kernel_exe, suite: 'kernel', env: test_env + ['JDT_KERNEL=avx512'],
+  timeout: 600)
+test('test-kernel-avx512sg', kernel_exe, suite: 'kernel',
+  env: test_env + ['JDT_KERNEL=avx512sg'], timeout: 600)
 
 # The fuzz harnesses as replay drivers (no libFuzzer): the seed corpus
 # and every regression input must run clean (tools/fuzz does the fuzzing).

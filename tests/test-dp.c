@@ -453,14 +453,17 @@ END_TEST
  * search alone with the row minima in its first cut switched (off in
  * nearest mode, where they are the default, on in bilinear mode), 10 the
  * defaults with the eight-lane kernels on AVX2 (kernel_avx2.c) where the
- * CPU has AVX-512 too (elsewhere the same as 0, or 1 without AVX2).
- * Without AVX-512, 0 and 2-8 run the AVX2 build where the CPU has AVX2
- * and FMA, the portable kernel where it does not. */
-#define NKERNELS 11
+ * CPU has AVX-512 too (elsewhere the same as 0, or 1 without AVX2), 11
+ * and 12 the defaults with the AVX-512 kernels' gathers by VGATHER
+ * (kernel_avx512.c) and as loads (kernel_avx512sg.c), one of them the
+ * CPU's default (elsewhere the same as 0).  Without AVX-512, 0 and 2-8
+ * run the AVX2 build where the CPU has AVX2 and FMA, the portable kernel
+ * where it does not. */
+#define NKERNELS 13
 static const char *const kernel_names[NKERNELS] = {
     "best", "portable", "lanes, no bound", "chunks", "chunks, pruning switched",
     "lanes, band bound", "lanes, run search", "lanes, both", "lanes, run search, row minima switched",
-    "portable, block bound", "lanes on AVX2"};
+    "portable, block bound", "lanes on AVX2", "AVX-512, VGATHER", "AVX-512, gathers as loads"};
 static void set_kernel(int kern, int interp)
 {
     unsetenv("JDT_KERNEL");
@@ -484,6 +487,10 @@ static void set_kernel(int kern, int interp)
         setenv("JDT_KERNEL", "blocks", 1);
     if (kern == 10)
         setenv("JDT_KERNEL", "avx2", 1);
+    if (kern == 11)
+        setenv("JDT_KERNEL", "avx512", 1);
+    if (kern == 12)
+        setenv("JDT_KERNEL", "avx512sg", 1);
     if (kern == 8) {
         setenv("JDT_KERNEL", "runs", 1);
         setenv("JDT_RUNS_RM", interp == JDT_INTERP_NEAREST ? "0" : "1", 1);

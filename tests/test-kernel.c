@@ -52,17 +52,29 @@ static double blend(double a, double b, double fr)
     return (1.0 - fr) * a + fr * b;
 }
 
+/* The eight-lane build JDT_KERNEL names (avx2, avx512, avx512sg), or -1
+ * where it names none of them. */
+static int named_isa(void)
+{
+    const char *e = getenv("JDT_KERNEL");
+    return !e                           ? -1
+           : strcmp(e, "avx2") == 0     ? KERN_ISA_AVX2
+           : strcmp(e, "avx512") == 0   ? KERN_ISA_AVX512
+           : strcmp(e, "avx512sg") == 0 ? KERN_ISA_AVX512SG
+                                        : -1;
+}
+
 /* The eight-lane kernel these tests run: the CPU's best
- * (kernel_avx512.c on AVX-512, its AVX2 build kernel_avx2.c on AVX2), or
- * with JDT_KERNEL=avx2 the AVX2 build where the CPU has both; -1 where
- * there is neither (the portable kernel alone). */
+ * (kernel_avx512.c on AVX-512, with its gathers as loads on AMD,
+ * kernel_avx512sg.c; its AVX2 build kernel_avx2.c on AVX2), or the build
+ * JDT_KERNEL names where the CPU runs it; -1 where there is none (the
+ * portable kernel alone). */
 static int lanes8(void)
 {
     static int isa = -2;
     if (isa == -2) {
-        const char *e = getenv("JDT_KERNEL");
-        isa = e && strcmp(e, "avx2") == 0 && kern_isa_runs(KERN_ISA_AVX2) ? KERN_ISA_AVX2
-                                                                           : kern_isa();
+        const int n = named_isa();
+        isa = n >= 0 && kern_isa_runs(n) ? n : kern_isa();
         if (!kern_isa_lanes8(isa))
             isa = -1;
     }
@@ -71,7 +83,10 @@ static int lanes8(void)
 
 static const char *isa_name(int isa)
 {
-    return isa == KERN_ISA_AVX512 ? "AVX-512" : isa == KERN_ISA_AVX2 ? "AVX2" : "portable";
+    return isa == KERN_ISA_AVX512     ? "AVX-512"
+           : isa == KERN_ISA_AVX512SG ? "AVX-512, gathers as loads"
+           : isa == KERN_ISA_AVX2     ? "AVX2"
+                                      : "portable";
 }
 
 /* The box of a kernel grid: theta3 [thmin, thmax] with 1 / step ihth,
@@ -2137,9 +2152,10 @@ END_TEST
 int main(void)
 {
     Suite *s;
-    const char *e = getenv("JDT_KERNEL");
-    if (e && strcmp(e, "avx2") == 0 && kern_isa() != KERN_ISA_AVX512) {
-        /* test-kernel-avx2: the AVX2 build beside AVX-512 */
+    const int n = named_isa();
+    if (n >= 0 && (!kern_isa_runs(n) || !kern_isa_runs(KERN_ISA_AVX512) || n == kern_isa())) {
+        /* test-kernel-avx2, -avx512, -avx512sg: the builds beside the
+         * best one on an AVX-512 CPU */
         fprintf(stderr, "kernel: this CPU's best kernel is %s: the plain run covers it\n",
                 isa_name(kern_isa()));
         return 77;

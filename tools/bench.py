@@ -38,7 +38,9 @@ KERNEL_ENV = {"best": {}, "portable": {"JDT_KERNEL": "portable"},
               "lanes, no bound": {"JDT_PRUNE": "0"},
               "lanes, band bound": {"JDT_KERNEL": "band"},
               "chunks": {"JDT_KERNEL": "nodes"},
-              "lanes on AVX2": {"JDT_KERNEL": "avx2"}}
+              "lanes on AVX2": {"JDT_KERNEL": "avx2"},
+              "AVX-512, VGATHER": {"JDT_KERNEL": "avx512"},
+              "AVX-512, gathers as loads": {"JDT_KERNEL": "avx512sg"}}
 
 
 def cpu_flags() -> set:
@@ -62,6 +64,23 @@ def cpu_kernel() -> str:
     if {"avx2", "fma"} <= flags:
         return "AVX2"
     return "portable"
+
+
+def cpu_vendor() -> str:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("vendor_id"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return ""
+
+
+def avx512_gathers() -> str:
+    """The AVX-512 build libjdt takes on this CPU (kernel.c kern_isa): its
+    gathers as loads on AMD (kernel_avx512sg.c), by VGATHER elsewhere."""
+    return "AVX-512, gathers as loads" if cpu_vendor() == "AuthenticAMD" else "AVX-512, VGATHER"
 
 
 def have_avx512() -> bool:
@@ -411,8 +430,13 @@ def main() -> int:
             cases.append((interp, "P1", "fast", 2, "lanes, band bound"))
             cases.append((interp, "P1", "fast", 2, "chunks"))
         if avx512:
-            # the same kernels' AVX2 build, beside AVX-512
+            # the same kernels' AVX2 build, beside AVX-512, and the AVX-512
+            # build that this CPU's vendor does not take (the gathers by
+            # VGATHER or as loads)
             cases.append((interp, "P1", "fast", 2, "lanes on AVX2"))
+            other = ("AVX-512, VGATHER" if avx512_gathers() == "AVX-512, gathers as loads"
+                     else "AVX-512, gathers as loads")
+            cases.append((interp, "P1", "fast", 2, other))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
             cases.append((interp, "P1", "reference", 1, "best"))
@@ -441,7 +465,9 @@ def main() -> int:
                      if (r["interp"], r["criterion"], r["method"], r["threads"], r["kernel"])
                      == (i, c, m, t, k)), None)
 
-    best_name = {"AVX-512": "the AVX-512 row kernel",
+    best_name = {"AVX-512": "the AVX-512 row kernel" + (
+                     ", its gathers as loads" if avx512_gathers() == "AVX-512, gathers as loads"
+                     else ", its gathers by VGATHER"),
                  "AVX2": "the row kernel on AVX2 (no AVX-512)",
                  "portable": "the portable run search"}[isa]
     lines = [f"Grid {nth} x {nw} nodes x {stages} stages, {nu} controls "
@@ -476,6 +502,7 @@ def main() -> int:
     (outdir / "bench.json").write_text(json.dumps(
         {"grid": {"theta3_n": nth, "dtheta3_n": nw, "tau3_n": nu, "stages": stages},
          "avx512": avx512, "kernel_isa": isa,
+         "avx512_gathers": avx512_gathers() if avx512 else None,
          "pairs": pairs, "results": results, "query": query, "numpy_peer": peer},
         indent=2) + "\n")
     (outdir / "bench.md").write_text(text + "\n")
