@@ -326,11 +326,11 @@ int kern_isa_runs(int isa)
     }
 }
 
-/* On AVX-512 the gathers as loads on AMD CPUs (kernel_avx512sg.c; on
- * one Zen 4, a fifth of the paper's theta3 nodes on one thread, the
- * minima of five runs each, A/B: nearest 4.92 s to 4.50 s, bilinear
- * 11.85 s to 9.71 s), the instruction elsewhere (session 10's machine's
- * figures, not measured with the loads). */
+/* On AVX-512 the gathers as loads on AMD CPUs (kernel_avx512sg.c: on
+ * one Zen 4, the paper preset on two threads took 9.3 to 10.5 s nearest
+ * against 10.3 to 12.6 s with VGATHER, bilinear about the same, the
+ * README's Speed section), the instruction elsewhere (session 10's
+ * machine's figures; the loads not measured there). */
 int kern_isa(void)
 {
     if (kern_isa_runs(KERN_ISA_AVX512)) {
