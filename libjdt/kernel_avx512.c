@@ -1190,27 +1190,26 @@ TGT INL __m512d runs_row_low(const kern_grid *K, const scan *s, const runs_row *
 typedef struct runs_vec {
     __m512d Aw, At, eps, blo, bhi, uv, ru, dv, tM, lod, hid, b0, c0, wlo, whi, nbw, nbt;
     __m512i ii, jj, kk;
-    __mmask8 ok, h0m; /* h0m: the lanes of b0 (runs_prep_cost) */
+    __mmask8 ok;
 } runs_vec;
 
 /* The run search's set-up for the lanes in valid, over their controls
- * [lod, hid] (s holds their nodes' constants, rows_load), into *v, in
- * three steps that runs_rows takes for a chunk of lane groups each, one
- * step for every group before the next: each step's chain of dependent
- * operations (the first cost's gather, the row minima's gathers and a
- * square root) is short enough that the groups' chains overlap, where
- * one group's whole set-up is longer than the reorder window.
- * Step 1: the positions, eps, the controls surely in the box, P's vertex,
- * the costs' rounding, the lanes the search takes and the first cost's
- * control c0. */
-TGT INL void runs_prep_box(const kern_grid *K, const scan *s, const runs_row *rr,
-                           __mmask8 valid, __m512d lod, __m512d hid, runs_vec *v, int own)
+ * [lod, hid] (s holds their nodes' constants, rows_load), into *v. */
+TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
+                       __mmask8 valid, __m512d lod, __m512d hid, runs_vec *v,
+                       int nearest, int own)
 {
     const bcast *c = &s->c;
     const __m512d one = s->one, inf = s->inf;
+    const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
     const __m512d iBw = _mm512_set1_pd(rr->ibw), iBt = _mm512_set1_pd(rr->ibt);
-    /* crossings are |1/B| controls apart */
+    /* crossings are |1/B| controls apart; the node index moves by sg */
     const __m512d gw = _mm512_set1_pd(fabs(rr->ibw)), gt = _mm512_set1_pd(fabs(rr->ibt));
+    /* the node (nearest) or cell (bilinear) changes where the position
+     * crosses a half-integer or an integer: the next crossing is at the
+     * index + hs */
+    const __m512d hs = _mm512_set1_pd(nearest ? 0.5 * rr->sg : rr->sg > 0.0 ? 1.0 : 0.0);
+    const __m512d h0 = nearest ? s->half : s->zero;
     const __m512d alpha0 = _mm512_mul_pd(_mm512_sub_pd(s->tau0, c->a0), c->ia1);
     const __m512d Aw = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(c->w, _mm512_mul_pd(c->dt, alpha0)),
                                                    c->wmin), s->ihw);
@@ -1291,6 +1290,7 @@ TGT INL void runs_prep_box(const kern_grid *K, const scan *s, const runs_row *rr
         _mm512_mul_pd(c->dt, _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(c->q0),
                                                          _mm512_mul_pd(_mm512_abs_pd(c->q1), A)),
                                            _mm512_mul_pd(c->q2, _mm512_mul_pd(A, A)))));
+    const __m512d rel = _mm512_set1_pd(4e-12);
     /* lanes the search can take: finite constants, eps well under a
      * control, P's curvature over controls normal and its vertex within
      * 2^50 controls (so that no bound is NaN) */
@@ -1309,45 +1309,7 @@ TGT INL void runs_prep_box(const kern_grid *K, const scan *s, const runs_row *rr
     const __m512d blo = _mm512_max_pd(ilo, lod), bhi = _mm512_min_pd(ihi, hid);
     const __m512d c0 = _mm512_min_pd(_mm512_max_pd(ru, blo), bhi);
     const __mmask8 h0m = (__mmask8)(ok & _mm512_cmp_pd_mask(blo, bhi, _CMP_LE_OQ));
-    v->Aw = Aw;
-    v->At = At;
-    v->eps = eps;
-    v->blo = blo;
-    v->bhi = bhi;
-    v->uv = uv;
-    v->ru = ru;
-    v->dv = dv;
-    v->tM = tM;
-    v->lod = lod;
-    v->hid = hid;
-    v->c0 = c0;
-    v->ok = ok;
-    v->h0m = h0m;
-}
-
-/* Step 2: the first cost b0, at c0 (s holds the group's nodes'
- * constants, rows_load_nodes). */
-TGT INL void runs_prep_cost(const scan *s, runs_vec *v, int nearest)
-{
-    v->b0 = cost_of(s, tau_of(s, v->c0), v->h0m, nearest, 0);
-}
-
-/* Step 3: the first cut and the walk's start. */
-TGT INL void runs_prep_cut(const kern_grid *K, const scan *s, const runs_row *rr, runs_vec *v,
-                           int nearest)
-{
-    const __m512d one = s->one, inf = s->inf;
-    const __m512d Bw = _mm512_set1_pd(rr->bw), Bt = _mm512_set1_pd(rr->bt);
-    const __m512d iBw = _mm512_set1_pd(rr->ibw), iBt = _mm512_set1_pd(rr->ibt);
-    /* the node (nearest) or cell (bilinear) changes where the position
-     * crosses a half-integer or an integer: the next crossing is at the
-     * index + hs (the node index moves by sg) */
-    const __m512d hs = _mm512_set1_pd(nearest ? 0.5 * rr->sg : rr->sg > 0.0 ? 1.0 : 0.0);
-    const __m512d h0 = nearest ? s->half : s->zero;
-    const __m512d Aw = v->Aw, At = v->At, uv = v->uv, dv = v->dv, eps = v->eps, tM = v->tM;
-    const __m512d lod = v->lod, hid = v->hid, c0 = v->c0, b0 = v->b0;
-    const __m512d rel = _mm512_set1_pd(4e-12);
-    const __mmask8 ok = v->ok, h0m = v->h0m;
+    const __m512d b0 = cost_of(s, tau_of(s, c0), h0m, nearest, 0);
     __m512d wlo = lod, whi = hid;
     {
         const __m512d vmin = runs_row_low(K, s, rr, ok, At, Bt, lod, hid, nearest);
@@ -1375,6 +1337,19 @@ TGT INL void runs_prep_cut(const kern_grid *K, const scan *s, const runs_row *rr
      * steps them with integer adds */
     __m512i ii = _mm512_cvttpd_epi64(id), jj = _mm512_cvttpd_epi64(jd);
     __m512i kk = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(id, s->nwd), jd));
+    v->Aw = Aw;
+    v->At = At;
+    v->eps = eps;
+    v->blo = blo;
+    v->bhi = bhi;
+    v->uv = uv;
+    v->ru = ru;
+    v->dv = dv;
+    v->tM = tM;
+    v->lod = lod;
+    v->hid = hid;
+    v->b0 = b0;
+    v->c0 = c0;
     v->wlo = wlo;
     v->whi = whi;
     v->nbw = nbw;
@@ -1382,17 +1357,7 @@ TGT INL void runs_prep_cut(const kern_grid *K, const scan *s, const runs_row *rr
     v->ii = ii;
     v->jj = jj;
     v->kk = kk;
-}
-
-
-/* The three steps for one lane group. */
-TGT INL void runs_prep(const kern_grid *K, const scan *s, const runs_row *rr,
-                       __mmask8 valid, __m512d lod, __m512d hid, runs_vec *v,
-                       int nearest, int own)
-{
-    runs_prep_box(K, s, rr, valid, lod, hid, v, own);
-    runs_prep_cost(s, v, nearest);
-    runs_prep_cut(K, s, rr, v, nearest);
+    v->ok = ok;
 }
 
 /* rows_bound's [l2, h2] by the run search for the lane group that
@@ -1857,30 +1822,21 @@ TGT INL void runs_rows(const kern_grid *K, scan *s, const kern_rows *R,
     for (c0 = 0; c0 < R->n; c0 += 8 * RUNS_CHUNK) {
         const int32_t c1 = R->n - c0 > 8 * RUNS_CHUNK ? c0 + 8 * RUNS_CHUNK : R->n;
         KP_NOW(kp0);
-        /* runs_prep's three steps, each for every group of the chunk */
         for (t0 = c0; t0 < c1; t0 += 8) {
             const __mmask8 valid = rows_valid(R, t0);
             __m512d lod, hid;
             if (R->lo) {
                 rows_load(R, t0, valid, th, s, &lod, &hid);
-                runs_prep_box(K, s, rr, valid, lod, hid, &rv[(t0 - c0) / 8], 0);
+                runs_prep(K, s, rr, valid, lod, hid, &rv[(t0 - c0) / 8], nearest, 0);
             } else {
                 /* the intervals from the run search's positions */
                 rows_load_nodes(R, t0, valid, th, s);
-                runs_prep_box(K, s, rr, valid, s->zero, s->zero, &rv[(t0 - c0) / 8], 1);
+                runs_prep(K, s, rr, valid, s->zero, s->zero, &rv[(t0 - c0) / 8], nearest, 1);
             }
             KP_N(vectors, 1);
             KP_N(vectors_runs, 1);
             KP_N(lanes, __builtin_popcount(valid));
             KP_N(lanes_runs, __builtin_popcount(valid));
-        }
-        for (t0 = c0; t0 < c1; t0 += 8) {
-            rows_load_nodes(R, t0, rows_valid(R, t0), th, s);
-            runs_prep_cost(s, &rv[(t0 - c0) / 8], nearest);
-        }
-        for (t0 = c0; t0 < c1; t0 += 8) {
-            rows_load_nodes(R, t0, rows_valid(R, t0), th, s);
-            runs_prep_cut(K, s, rr, &rv[(t0 - c0) / 8], nearest);
         }
         {
             KP_NOW(kp1);
