@@ -386,39 +386,28 @@ int kern_isa(void);
 /* Whether this build and the running CPU run the kernels of isa
  * (KERN_ISA_*). */
 int kern_isa_runs(int isa);
+/* The eight-lane kernels' entry points of one build (suffix sfx):
+ * kern_min_sfx (kern_min's), kern_scan_sfx (kern_scan's, without out),
+ * kern_scan_batch_sfx (kern_scan_batch's: work holds 16 n doubles, mask n
+ * words) and kern_rows_sfx (kern_rows_scan's), each with the portable
+ * kernel's results. */
+#define KERN_LANES8_DECLARE(sfx)                                                        \
+    double kern_min_##sfx(const double *v, int32_t n);                                  \
+    int32_t kern_scan_##sfx(const kern_grid *K, const double *V, const kern_node *nd,   \
+                            int32_t lo, int32_t hi, double *best);                      \
+    void kern_scan_batch_##sfx(const kern_grid *K, const double *V, const kern_node *nd, \
+                               const int32_t *lo, const int32_t *hi, int32_t n,         \
+                               double *best, int32_t *arg, double *work, uint32_t *mask); \
+    void kern_rows_##sfx(const kern_grid *K, const double *V, const kern_rows *R,        \
+                         double *best, int32_t *arg);
 #if defined(JDT_HAVE_AVX512_KERNEL)
-double kern_min_avx512(const double *v, int32_t n);
-int32_t kern_scan_avx512(const kern_grid *K, const double *V,
-                         const kern_node *nd, int32_t lo, int32_t hi,
-                         double *best);
-/* kern_scan_avx512 of n nodes nd[t] over [lo[t], hi[t]] into best[t],
- * arg[t], with the same results; work holds 16 n doubles, mask n words. */
-void kern_scan_batch_avx512(const kern_grid *K, const double *V,
-                            const kern_node *nd, const int32_t *lo,
-                            const int32_t *hi, int32_t n, double *best,
-                            int32_t *arg, double *work, uint32_t *mask);
-void kern_rows_avx512(const kern_grid *K, const double *V, const kern_rows *R,
-                      double *best, int32_t *arg);
-/* the same four with each gather as eight loads, with the same results */
-double kern_min_avx512sg(const double *v, int32_t n);
-int32_t kern_scan_avx512sg(const kern_grid *K, const double *V, const kern_node *nd,
-                           int32_t lo, int32_t hi, double *best);
-void kern_scan_batch_avx512sg(const kern_grid *K, const double *V, const kern_node *nd,
-                              const int32_t *lo, const int32_t *hi, int32_t n, double *best,
-                              int32_t *arg, double *work, uint32_t *mask);
-void kern_rows_avx512sg(const kern_grid *K, const double *V, const kern_rows *R,
-                        double *best, int32_t *arg);
+/* kernel_avx512.c, and kernel_avx512sg.c (its gathers as loads) */
+KERN_LANES8_DECLARE(avx512)
+KERN_LANES8_DECLARE(avx512sg)
 #endif
 #if defined(JDT_HAVE_AVX2_KERNEL)
-/* the same four on AVX2 and FMA, with the same results */
-double kern_min_avx2(const double *v, int32_t n);
-int32_t kern_scan_avx2(const kern_grid *K, const double *V, const kern_node *nd,
-                       int32_t lo, int32_t hi, double *best);
-void kern_scan_batch_avx2(const kern_grid *K, const double *V, const kern_node *nd,
-                          const int32_t *lo, const int32_t *hi, int32_t n, double *best,
-                          int32_t *arg, double *work, uint32_t *mask);
-void kern_rows_avx2(const kern_grid *K, const double *V, const kern_rows *R,
-                    double *best, int32_t *arg);
+/* kernel_avx2.c: the same on AVX2 and FMA */
+KERN_LANES8_DECLARE(avx2)
 #endif
 
 /* ---- problem (problem.c) ---- */

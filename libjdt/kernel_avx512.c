@@ -7,8 +7,10 @@
  * Invariants (on top of kernel.c's):
  *  - Each lane computes the portable kernel's C expressions with the same
  *    IEEE operations (no FMA), so the costs are the same bits.
- *  - Lanes outside the box, and lanes past hi, never load: the gathers are
- *    masked, and such lanes hold +inf, which never wins.
+ *  - Lanes outside the box, and lanes past hi, read nothing of theirs: the
+ *    gathers are masked (the builds with gathers as loads, this file's
+ *    JDT_KERNEL_SCALAR_GATHER and the AVX2 one, read the table's first
+ *    element there), and such lanes hold +inf, which never wins.
  *  - Per lane the strict < keeps the first (lowest u) of equal costs (in a
  *    pruned scan, whose chunks come out of order, equal costs keep the
  *    lower index explicitly); the final reduction takes the lowest index
@@ -59,6 +61,9 @@ TGT static inline __attribute__((always_inline)) __m512d sg_gather(__m512d src, 
 }
 /* the scale checked at compile time: a negative array size where it is not 8 */
 #define SG_SCALE8(sc) (0 * sizeof(char[(sc) == 8 ? 1 : -1]))
+/* GCC's header defines them as macros without optimisation, Clang's always */
+#undef _mm512_mask_i64gather_pd
+#undef _mm512_mask_i32gather_pd
 #define _mm512_mask_i64gather_pd(src, m, idx, base, sc)                       \
     sg_gather((src), (m), (idx), (base) + SG_SCALE8(sc))
 #define _mm512_mask_i32gather_pd(src, m, idx, base, sc)                       \
@@ -125,8 +130,8 @@ __attribute__((destructor)) static void kp_dump(void)
     struct timespec a, b;
     unsigned long long t0, t1, pair = ~0ull;
     int i;
-    /* the AVX-512 and the AVX2 build of this file each have counters:
-     * only the one that ran prints */
+    /* each build of this file (AVX-512, its gathers as loads, AVX2) has
+     * its counters: only those that ran print */
     if (kp_total.n[KP_rows_n] == 0)
         return;
     /* the counter's rate over 50 ms of CLOCK_MONOTONIC, and the least

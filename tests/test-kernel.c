@@ -2156,8 +2156,13 @@ int main(void)
     if (n >= 0 && (!kern_isa_runs(n) || !kern_isa_runs(KERN_ISA_AVX512) || n == kern_isa())) {
         /* test-kernel-avx2, -avx512, -avx512sg: the builds beside the
          * best one on an AVX-512 CPU */
-        fprintf(stderr, "kernel: this CPU's best kernel is %s: the plain run covers it\n",
-                isa_name(kern_isa()));
+        if (!kern_isa_runs(KERN_ISA_AVX512))
+            fprintf(stderr, "kernel: no AVX-512 on this CPU (or in this build): the plain "
+                            "run takes its best kernel, %s\n",
+                    isa_name(kern_isa()));
+        else
+            fprintf(stderr, "kernel: this CPU's best kernel is %s: the plain run covers it\n",
+                    isa_name(kern_isa()));
         return 77;
     }
     s = suite_create("kernel");
