@@ -327,10 +327,10 @@ int kern_isa_runs(int isa)
 }
 
 /* On AVX-512 the gathers as loads on AMD CPUs (kernel_avx512sg.c: on
- * one Zen 4, the paper preset on two threads took 9.3 to 10.5 s nearest
- * against 10.3 to 12.6 s with VGATHER, bilinear about the same, the
- * README's Speed section), the instruction elsewhere (session 10's
- * machine's figures; the loads not measured there). */
+ * one Zen 4, ./tools/bench --full's paper preset on two threads took
+ * 8.77 s nearest and 17.02 s bilinear against 12.04 s and 20.87 s with
+ * VGATHER, the README's Speed section), the instruction elsewhere
+ * (session 10's machine's figures; the loads not measured there). */
 int kern_isa(void)
 {
     if (kern_isa_runs(KERN_ISA_AVX512)) {

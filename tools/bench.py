@@ -43,15 +43,21 @@ KERNEL_ENV = {"best": {}, "portable": {"JDT_KERNEL": "portable"},
               "AVX-512, gathers as loads": {"JDT_KERNEL": "avx512sg"}}
 
 
-def cpu_flags() -> set:
+def cpuinfo(key: str) -> str:
+    """The value of the first /proc/cpuinfo line for key ("" if none)."""
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("flags"):
-                    return set(line.split())
+                name, _, value = line.partition(":")
+                if name.strip() == key:
+                    return value.strip()
     except OSError:
         pass
-    return set()
+    return ""
+
+
+def cpu_flags() -> set:
+    return set(cpuinfo("flags").split())
 
 
 def cpu_kernel() -> str:
@@ -66,21 +72,14 @@ def cpu_kernel() -> str:
     return "portable"
 
 
-def cpu_vendor() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("vendor_id"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return ""
+# the AVX-512 row kernel's two builds (KERNEL_ENV's names)
+AVX512_BUILDS = ("AVX-512, VGATHER", "AVX-512, gathers as loads")
 
 
 def avx512_gathers() -> str:
     """The AVX-512 build libjdt takes on this CPU (kernel.c kern_isa): its
     gathers as loads on AMD (kernel_avx512sg.c), by VGATHER elsewhere."""
-    return "AVX-512, gathers as loads" if cpu_vendor() == "AuthenticAMD" else "AVX-512, VGATHER"
+    return AVX512_BUILDS[cpuinfo("vendor_id") == "AuthenticAMD"]
 
 
 def have_avx512() -> bool:
@@ -434,8 +433,7 @@ def main() -> int:
             # build that this CPU's vendor does not take (the gathers by
             # VGATHER or as loads)
             cases.append((interp, "P1", "fast", 2, "lanes on AVX2"))
-            other = ("AVX-512, VGATHER" if avx512_gathers() == "AVX-512, gathers as loads"
-                     else "AVX-512, gathers as loads")
+            other = next(b for b in AVX512_BUILDS if b != avx512_gathers())
             cases.append((interp, "P1", "fast", 2, other))
         cases.append((interp, "P1", "reference", 2, "best"))
         if not a.full:
@@ -465,9 +463,9 @@ def main() -> int:
                      if (r["interp"], r["criterion"], r["method"], r["threads"], r["kernel"])
                      == (i, c, m, t, k)), None)
 
-    best_name = {"AVX-512": "the AVX-512 row kernel" + (
-                     ", its gathers as loads" if avx512_gathers() == "AVX-512, gathers as loads"
-                     else ", its gathers by VGATHER"),
+    best_name = {"AVX-512": "the AVX-512 row kernel, " + {
+                     "AVX-512, VGATHER": "its gathers by VGATHER",
+                     "AVX-512, gathers as loads": "its gathers as loads"}[avx512_gathers()],
                  "AVX2": "the row kernel on AVX2 (no AVX-512)",
                  "portable": "the portable run search"}[isa]
     lines = [f"Grid {nth} x {nw} nodes x {stages} stages, {nu} controls "
