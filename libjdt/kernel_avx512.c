@@ -10,7 +10,8 @@
  *  - Lanes outside the box, and lanes past hi, read nothing of theirs: the
  *    gathers are masked (the builds with gathers as loads, this file's
  *    JDT_KERNEL_SCALAR_GATHER and the AVX2 one, read the table's first
- *    element there), and such lanes hold +inf, which never wins.
+ *    element there, and the first two for a bilinear cell's pair in
+ *    gather_pair), and such lanes hold +inf, which never wins.
  *  - Per lane the strict < keeps the first (lowest u) of equal costs (in a
  *    pruned scan, whose chunks come out of order, equal costs keep the
  *    lower index explicitly); the final reduction takes the lowest index
@@ -48,16 +49,19 @@
 TGT static inline __attribute__((always_inline)) __m512d sg_gather(__m512d src, __mmask8 m,
                                                                   __m512i idx, const double *b)
 {
-    const __m512i z = _mm512_maskz_mov_epi64(m, idx);
-    const __m128i i0 = _mm512_castsi512_si128(z), i1 = _mm512_extracti64x2_epi64(z, 1),
-                  i2 = _mm512_extracti64x2_epi64(z, 2), i3 = _mm512_extracti64x2_epi64(z, 3);
-    const __m128d a0 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i0)), b + _mm_extract_epi64(i0, 1));
-    const __m128d a1 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i1)), b + _mm_extract_epi64(i1, 1));
-    const __m128d a2 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i2)), b + _mm_extract_epi64(i2, 1));
-    const __m128d a3 = _mm_loadh_pd(_mm_load_sd(b + _mm_cvtsi128_si64(i3)), b + _mm_extract_epi64(i3, 1));
-    const __m256d l = _mm256_insertf128_pd(_mm256_castpd128_pd256(a0), a1, 1);
-    const __m256d h = _mm256_insertf128_pd(_mm256_castpd128_pd256(a2), a3, 1);
-    return _mm512_mask_mov_pd(src, m, _mm512_insertf64x4(_mm512_castpd256_pd512(l), h, 1));
+    /* the indices through memory: one store and eight scalar loads in
+     * place of the extracts, which hold the vector pipes */
+    long long q[8] __attribute__((aligned(64)));
+    _mm512_store_si512((void *)q, _mm512_maskz_mov_epi64(m, idx));
+    {
+        const __m128d a0 = _mm_loadh_pd(_mm_load_sd(b + q[0]), b + q[1]);
+        const __m128d a1 = _mm_loadh_pd(_mm_load_sd(b + q[2]), b + q[3]);
+        const __m128d a2 = _mm_loadh_pd(_mm_load_sd(b + q[4]), b + q[5]);
+        const __m128d a3 = _mm_loadh_pd(_mm_load_sd(b + q[6]), b + q[7]);
+        const __m256d l = _mm256_insertf128_pd(_mm256_castpd128_pd256(a0), a1, 1);
+        const __m256d h = _mm256_insertf128_pd(_mm256_castpd128_pd256(a2), a3, 1);
+        return _mm512_mask_mov_pd(src, m, _mm512_insertf64x4(_mm512_castpd256_pd512(l), h, 1));
+    }
 }
 /* the scale checked at compile time: a negative array size where it is not 8 */
 #define SG_SCALE8(sc) (0 * sizeof(char[(sc) == 8 ? 1 : -1]))
@@ -300,6 +304,35 @@ TGT INL __m512d blend(__m512d r0, __m512d r1, __m512d f, const scan *s)
     return _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(f, s->zero, _CMP_LE_OQ), r0);
 }
 
+/* b[idx] into *lo and b[idx + 1] into *hi in the lanes of m, src
+ * elsewhere: a bilinear cell's two corners on one theta3 node.  With
+ * the gathers as loads (JDT_KERNEL_SCALAR_GATHER) each lane's pair is
+ * one 16-byte load, and two unpacks sort them into lanes; masked-off
+ * lanes read b[0] and b[1] (every table this reads holds two or more) */
+TGT INL void gather_pair(__m512d src, __mmask8 m, __m512i idx, const double *b,
+                         __m512d *lo, __m512d *hi)
+{
+#if defined(JDT_KERNEL_SCALAR_GATHER) && !defined(JDT_KERNEL_ON_AVX2)
+    long long q[8] __attribute__((aligned(64)));
+    __m512d x, y;
+    _mm512_store_si512((void *)q, _mm512_maskz_mov_epi64(m, idx));
+    /* x holds the pairs of the even lanes, y those of the odd lanes */
+    x = _mm512_castpd128_pd512(_mm_loadu_pd(b + q[0]));
+    y = _mm512_castpd128_pd512(_mm_loadu_pd(b + q[1]));
+    x = _mm512_insertf64x2(x, _mm_loadu_pd(b + q[2]), 1);
+    y = _mm512_insertf64x2(y, _mm_loadu_pd(b + q[3]), 1);
+    x = _mm512_insertf64x2(x, _mm_loadu_pd(b + q[4]), 2);
+    y = _mm512_insertf64x2(y, _mm_loadu_pd(b + q[5]), 2);
+    x = _mm512_insertf64x2(x, _mm_loadu_pd(b + q[6]), 3);
+    y = _mm512_insertf64x2(y, _mm_loadu_pd(b + q[7]), 3);
+    *lo = _mm512_mask_mov_pd(src, m, _mm512_unpacklo_pd(x, y));
+    *hi = _mm512_mask_mov_pd(src, m, _mm512_unpackhi_pd(x, y));
+#else
+    *lo = _mm512_mask_i64gather_pd(src, m, idx, b, 8);
+    *hi = _mm512_mask_i64gather_pd(src, m, idx, b + 1, 8);
+#endif
+}
+
 /* The same with the bilinear lookup: the cell (trunc, at most n - 2) and
  * the weights as axis_index and lookup_blend, the index in doubles. */
 TGT INL __m512d cost_bilinear(const scan *s, __m512d t, __mmask8 m, int boxed)
@@ -316,10 +349,8 @@ TGT INL __m512d cost_bilinear(const scan *s, __m512d t, __mmask8 m, int boxed)
     fy = _mm512_min_pd(_mm512_sub_pd(uy, fj), s->one);
     o = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(fi, s->nwd), fj));
     o1 = _mm512_add_epi64(o, s->nwq);
-    r00 = _mm512_mask_i64gather_pd(s->zero, in, o, s->V, 8);
-    r01 = _mm512_mask_i64gather_pd(s->zero, in, o, s->V + 1, 8);
-    r10 = _mm512_mask_i64gather_pd(s->zero, in, o1, s->V, 8);
-    r11 = _mm512_mask_i64gather_pd(s->zero, in, o1, s->V + 1, 8);
+    gather_pair(s->zero, in, o, s->V, &r00, &r01);
+    gather_pair(s->zero, in, o1, s->V, &r10, &r11);
     v = blend(blend(r00, r01, fy, s), blend(r10, r11, fy, s), fx, s);
     return _mm512_mask_add_pd(s->inf, in, _mm512_mul_pd(s->c.dt, P), v);
 }
@@ -972,10 +1003,9 @@ TGT INL void runs_tight(const scan *s, const runs_run *run,
             const __m512d cj = _mm512_min_pd(_mm512_cvtepi64_pd(cell[r].j), s->jlimd);
             const __m512i o = _mm512_cvttpd_epi64(_mm512_add_pd(_mm512_mul_pd(ci, s->nwd), cj));
             const __m512i o1 = _mm512_add_epi64(o, s->nwq);
-            const __m512d r00 = _mm512_mask_i64gather_pd(zero, tl, o, s->V, 8);
-            const __m512d r01 = _mm512_mask_i64gather_pd(zero, tl, o, s->V + 1, 8);
-            const __m512d r10 = _mm512_mask_i64gather_pd(zero, tl, o1, s->V, 8);
-            const __m512d r11 = _mm512_mask_i64gather_pd(zero, tl, o1, s->V + 1, 8);
+            __m512d r00, r01, r10, r11;
+            gather_pair(zero, tl, o, s->V, &r00, &r01);
+            gather_pair(zero, tl, o1, s->V, &r10, &r11);
             const __m512d S = _mm512_add_pd(_mm512_add_pd(_mm512_abs_pd(r00), _mm512_abs_pd(r01)),
                                             _mm512_add_pd(_mm512_abs_pd(r10), _mm512_abs_pd(r11)));
             /* the four corners finite */
