@@ -434,7 +434,30 @@ E8 __m256d e8_gather4(__m256d src, const double *p, __m256i idx, __m256d m)
 }
 #define e8_g64(s, p, i, m, sc) e8_gather4((s), (p), (i), (m))
 #define e8_g32(s, p, i, m, sc) e8_gather4((s), (p), _mm256_cvtepi32_epi64(i), (m))
+/* lanes m of p[idx] into *lo and p[idx + 1] into *hi, src in the others
+ * (a bilinear cell's two corners on one theta3 node): each lane's pair
+ * one 16-byte load, the indices through memory, two unpacks sort them
+ * into lanes; masked-off lanes read p[0] and p[1] */
+E8 void e8_gather_pair4(__m256d src, const double *p, __m256i idx, __m256d m,
+                        __m256d *lo, __m256d *hi)
+{
+    long long q[4] __attribute__((aligned(32)));
+    __m256d x, y;
+    _mm256_store_si256((__m256i *)(void *)q, _mm256_and_si256(idx, _mm256_castpd_si256(m)));
+    x = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + q[0])),
+                             _mm_loadu_pd(p + q[2]), 1);
+    y = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + q[1])),
+                             _mm_loadu_pd(p + q[3]), 1);
+    *lo = _mm256_blendv_pd(src, _mm256_unpacklo_pd(x, y), m);
+    *hi = _mm256_blendv_pd(src, _mm256_unpackhi_pd(x, y), m);
+}
 #else
+E8 void e8_gather_pair4(__m256d src, const double *p, __m256i idx, __m256d m,
+                        __m256d *lo, __m256d *hi)
+{
+    *lo = _mm256_mask_i64gather_pd(src, p, idx, m, 8);
+    *hi = _mm256_mask_i64gather_pd(src, p + 1, idx, m, 8);
+}
 #define e8_g64(s, p, i, m, sc) _mm256_mask_i64gather_pd((s), (p), (i), (m), sc)
 #define e8_g32(s, p, i, m, sc) _mm256_mask_i32gather_pd((s), (p), (i), (m), sc)
 #endif
@@ -462,6 +485,13 @@ E8 __m256d e8_gather4(__m256d src, const double *p, __m256i idx, __m256d m)
                                            e8_mhi(e8k_), scale);              \
         e8r_;                                                                 \
     })
+
+/* e8_gather_pair4 on both halves: kernel_avx512.c's gather_pair */
+E8 void e8_gather_pair(e8d src, unsigned k, e8i idx, const double *p, e8d *lo, e8d *hi)
+{
+    e8_gather_pair4(src.lo, p, idx.lo, e8_mlo(k), &lo->lo, &hi->lo);
+    e8_gather_pair4(src.hi, p, idx.hi, e8_mhi(k), &lo->hi, &hi->hi);
+}
 
 /* ---- the names kernel_avx512.c uses (some are macros in the
  * compiler's headers) ---- */

@@ -327,6 +327,9 @@ TGT INL void gather_pair(__m512d src, __mmask8 m, __m512i idx, const double *b,
     y = _mm512_insertf64x2(y, _mm_loadu_pd(b + q[7]), 3);
     *lo = _mm512_mask_mov_pd(src, m, _mm512_unpacklo_pd(x, y));
     *hi = _mm512_mask_mov_pd(src, m, _mm512_unpackhi_pd(x, y));
+#elif defined(JDT_KERNEL_ON_AVX2)
+    /* avx512_on_avx2.h: the same on each half, without -DE8_HW_GATHER */
+    e8_gather_pair(src, m, idx, b, lo, hi);
 #else
     *lo = _mm512_mask_i64gather_pd(src, m, idx, b, 8);
     *hi = _mm512_mask_i64gather_pd(src, m, idx, b + 1, 8);

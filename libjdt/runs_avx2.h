@@ -85,10 +85,8 @@ W2 void w2_cell(const scan *s, int h, __m256d fi, __m256d fj, __m256d m, __m256d
     const __m256d zero = _mm256_setzero_pd();
     const __m256i o = e8_cvtt64(_mm256_add_pd(_mm256_mul_pd(fi, W2H(s->nwd)), fj));
     const __m256i o1 = _mm256_add_epi64(o, W2H(s->nwq));
-    r[0] = e8_g64(zero, s->V, o, m, 8);
-    r[1] = e8_g64(zero, s->V + 1, o, m, 8);
-    r[2] = e8_g64(zero, s->V, o1, m, 8);
-    r[3] = e8_g64(zero, s->V + 1, o1, m, 8);
+    e8_gather_pair4(zero, s->V, o, m, &r[0], &r[1]);
+    e8_gather_pair4(zero, s->V, o1, m, &r[2], &r[3]);
 }
 
 W2 unsigned w2_bits(__m256d lo, __m256d hi)
