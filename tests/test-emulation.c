@@ -9,7 +9,8 @@
  * false on NaN (NEQ_OQ too); ROUNDPD's four modes; CVTTPD2DQ gives
  * 0x80000000 for NaN and out-of-range values; the masked operations keep
  * the source lane where the bit is clear; masked loads, stores and
- * gathers touch no masked-off lane (those lanes point at unmapped or
+ * gathers (and the pair gather of a cell's two corners) touch no
+ * masked-off lane (those lanes point at unmapped or
  * guarded memory here); GCC's reduction trees for the minimum and
  * maximum; FNMADD fused.  Inputs: random doubles of every magnitude,
  * signed zeros, infinities, NaNs, integers and half-integers.  Where the
@@ -399,6 +400,24 @@ T static void memory(double *guard_d, int32_t *guard_i)
     for (l = 0; l < 8; l++)
         w[l] = (k >> l) & 1u ? tab[i32[l]] : src[l];
     same8("mask_i32gather_pd", r, w);
+    {
+        /* the pair gather (a cell's two corners): tab[idx] and tab[idx + 1]
+         * in the lanes of k, src in the others, whose indices lie far out */
+        e8d lo, hi;
+        double r2[8], w2[8];
+        for (l = 0; l < 8; l++)
+            idx[l] = (k >> l) & 1u ? (int64_t)(next() % 63) : (int64_t)1 << 40;
+        load8i(&vi, idx);
+        e8_gather_pair(vs, k, vi, tab, &lo, &hi);
+        store8(r, lo);
+        store8(r2, hi);
+        for (l = 0; l < 8; l++) {
+            w[l] = (k >> l) & 1u ? tab[idx[l]] : src[l];
+            w2[l] = (k >> l) & 1u ? tab[idx[l] + 1] : src[l];
+        }
+        same8("gather_pair lo", r, w);
+        same8("gather_pair hi", r2, w2);
+    }
     /* loads and stores whose masked-off lanes lie on the guard page:
      * the first popcount-free run of lanes in k only */
     {
