@@ -815,6 +815,22 @@ static void build_bounds(dp_ctx *c, const double *V, int threads,
     }
 }
 
+/* A thread's scratch doubles (a0, q0, q1 and the costs): a whole number
+ * of cache lines and a spare one, so that no two threads' stores share a
+ * line, and every row array starts on one (nwp is a multiple of 16) */
+static size_t dp_sstride(const dp_ctx *c)
+{
+    return (3u * (size_t)c->nwp + (size_t)c->nu + 7u) / 8u * 8u + 8u;
+}
+
+/* malloc's, 64-byte aligned: the vector kernels' whole-vector stores to
+ * the rows' arrays then each write one cache line */
+static void *dp_alloc64(size_t n)
+{
+    void *p = NULL;
+    return posix_memalign(&p, 64, n ? n : 64) == 0 ? p : NULL;
+}
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -1094,15 +1110,14 @@ int jdt_solve(const jdt_problem *p, const char *path,
     wnode = malloc((size_t)c.nwp * sizeof *wnode);
     thcs = malloc(2 * (size_t)c.nth * sizeof *thcs);
     sc = malloc((size_t)threads * sizeof *sc);
-    scratch = malloc((size_t)threads * (3u * (size_t)c.nwp + (size_t)c.nu) *
-                     sizeof *scratch);
+    scratch = dp_alloc64((size_t)threads * dp_sstride(&c) * sizeof *scratch);
     /* a thread's batch: work (16 doubles), best, a node; then lo, hi, idx,
      * arg and mask (4 bytes each), per dtheta3 node */
     bper = (size_t)c.nwp * (17u * sizeof(double) + sizeof(kern_node) +
                            5u * sizeof(int32_t) + sizeof(uint32_t));
     bper = (bper + 63u) / 64u * 64u; /* blocks a multiple of 64 bytes apart */
     if (c.prune || c.rows || c.sruns)
-        batch = malloc((size_t)threads * bper);
+        batch = dp_alloc64((size_t)threads * bper);
     if (c.sruns)
         prepw = malloc((size_t)threads * (size_t)c.nwp * KERN_RUNS_PREP);
     if (c.rows)
@@ -1137,7 +1152,7 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.c3n = thcs;
         c.s3n = thcs + c.nth;
         for (t = 0; t < threads; t++) {
-            double *b = scratch + (size_t)t * (3u * (size_t)c.nwp + (size_t)c.nu);
+            double *b = scratch + (size_t)t * dp_sstride(&c);
             sc[t].a0 = b;
             sc[t].q0 = b + c.nwp;
             sc[t].q1 = b + 2 * (size_t)c.nwp;
