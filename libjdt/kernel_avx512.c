@@ -50,9 +50,13 @@ TGT static inline __attribute__((always_inline)) __m512d sg_gather(__m512d src, 
                                                                   __m512i idx, const double *b)
 {
     /* the indices through memory: one store and eight scalar loads in
-     * place of the extracts, which hold the vector pipes */
+     * place of the extracts, which hold the vector pipes.  The empty asm
+     * tells the compiler that q may have changed, so that it keeps the
+     * loads: without it GCC turns them back into the extracts (vmovq and
+     * vpextrq), as it did in every gather of this build before */
     long long q[8] __attribute__((aligned(64)));
     _mm512_store_si512((void *)q, _mm512_maskz_mov_epi64(m, idx));
+    __asm__("" : "+m"(*(long long(*)[8])q));
     {
         const __m128d a0 = _mm_loadh_pd(_mm_load_sd(b + q[0]), b + q[1]);
         const __m128d a1 = _mm_loadh_pd(_mm_load_sd(b + q[2]), b + q[3]);
