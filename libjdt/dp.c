@@ -823,8 +823,9 @@ static size_t dp_sstride(const dp_ctx *c)
     return (3u * (size_t)c->nwp + (size_t)c->nu + 7u) / 8u * 8u + 8u;
 }
 
-/* malloc's, 64-byte aligned: the vector kernels' whole-vector stores to
- * the rows' arrays then each write one cache line */
+/* malloc's, 64-byte aligned: the vector kernels' whole-vector loads and
+ * stores of the rows' arrays (the dtheta3 nodes, the node states, the
+ * batches, the controls' tau3) then each touch one cache line */
 static void *dp_alloc64(size_t n)
 {
     void *p = NULL;
@@ -893,7 +894,7 @@ int dp_node_fast_on(const jdt_problem *p, const double *V, const double *bmin, d
     double *tau, *cost;
     memset(&c, 0, sizeof c);
     ctx_axes(&c, p);
-    tau = malloc((size_t)c.nu * sizeof *tau);
+    tau = dp_alloc64((size_t)c.nu * sizeof *tau);
     cost = malloc((size_t)c.nu * sizeof *cost);
     if (!tau || !cost) {
         free(tau);
@@ -1101,13 +1102,13 @@ int jdt_solve(const jdt_problem *p, const char *path,
         c.rowmin = malloc(rbytes);
     if (c.band)
         c.bandtmp = malloc((size_t)threads * (size_t)(c.nw + KERN_BAND_COLS) * sizeof *c.bandtmp);
-    tau = malloc((size_t)c.nu * sizeof *tau);
+    tau = dp_alloc64((size_t)c.nu * sizeof *tau);
     /* the row arrays padded to a multiple of 16 nodes (nwp), so that
      * kern_states and kern_intervals run whole vectors (16 int32 lanes
      * for the intervals) without a scalar tail; the padding's nodes
      * repeat the last dtheta3 and are never read */
     c.nwp = (c.nw + 15) & ~(int32_t)15;
-    wnode = malloc((size_t)c.nwp * sizeof *wnode);
+    wnode = dp_alloc64((size_t)c.nwp * sizeof *wnode);
     thcs = malloc(2 * (size_t)c.nth * sizeof *thcs);
     sc = malloc((size_t)threads * sizeof *sc);
     scratch = dp_alloc64((size_t)threads * dp_sstride(&c) * sizeof *scratch);
