@@ -1828,11 +1828,20 @@ TGT INL __mmask8 rows_valid(const kern_rows *R, int32_t t0)
 TGT INL void rows_load_nodes(const kern_rows *R, int32_t t0, __mmask8 valid, __m512d th,
                              scan *s)
 {
-    s->c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
+    if (valid == 0xff) {
+        /* a whole vector: plain loads, which on one Zen 4 ran some 2%
+         * faster than the masked ones (in one process, alternate stages) */
+        s->c.w = _mm512_loadu_pd(R->w + t0);
+        s->c.a0 = _mm512_loadu_pd(R->a0 + t0);
+        s->c.q0 = _mm512_loadu_pd(R->q0 + t0);
+        s->c.q1 = _mm512_loadu_pd(R->q1 + t0);
+    } else {
+        s->c.w = _mm512_maskz_loadu_pd(valid, R->w + t0);
+        s->c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
+        s->c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
+        s->c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
+    }
     s->c.thw = _mm512_add_pd(th, _mm512_mul_pd(s->c.w, s->c.dt));
-    s->c.a0 = _mm512_maskz_loadu_pd(valid, R->a0 + t0);
-    s->c.q0 = _mm512_maskz_loadu_pd(valid, R->q0 + t0);
-    s->c.q1 = _mm512_maskz_loadu_pd(valid, R->q1 + t0);
 }
 
 /* The same, and their [lo, hi] as doubles. */
