@@ -53,7 +53,7 @@ TGT static inline __attribute__((always_inline)) __m512d sg_gather(__m512d src, 
      * place of the extracts, which hold the vector pipes.  The empty asm
      * tells the compiler that q may have changed, so that it keeps the
      * loads: without it GCC turns them back into the extracts (vmovq and
-     * vpextrq), as it did in every gather of this build before */
+     * vpextrq), as it did in every gather of this build until session 17 */
     long long q[8] __attribute__((aligned(64)));
     _mm512_store_si512((void *)q, _mm512_maskz_mov_epi64(m, idx));
     __asm__("" : "+m"(*(long long(*)[8])q));
@@ -319,6 +319,8 @@ TGT INL void gather_pair(__m512d src, __mmask8 m, __m512i idx, const double *b,
 #if defined(JDT_KERNEL_SCALAR_GATHER) && !defined(JDT_KERNEL_ON_AVX2)
     long long q[8] __attribute__((aligned(64)));
     __m512d x, y;
+    /* no asm here (sg_gather's): GCC forms these indices by extracts,
+     * which measured no slower in bilinear mode than the loads */
     _mm512_store_si512((void *)q, _mm512_maskz_mov_epi64(m, idx));
     /* x holds the pairs of the even lanes, y those of the odd lanes */
     x = _mm512_castpd128_pd512(_mm_loadu_pd(b + q[0]));
